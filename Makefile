@@ -163,7 +163,7 @@ sanitize:
 
 # The threaded pieces: the driving loop's long-range worker, the Linux vehicle io's device
 # thread, the HIL simulator's render worker. TSan reports make a binary exit non-zero (a failure).
-TSAN_FILTER := DrivingLoopThreaded*:LinuxVehicleIo*:RenderWorker*
+TSAN_FILTER := DrivingLoopThreaded*:LinuxVehicleIo*:RenderWorker*:StereoRenderer.ParallelEyes*
 TSAN_BINS := $(OUT)/test/control_test $(OUT)/test/app_test $(OUT)/test/platform_test
 TSAN_OPTS := halt_on_error=0 second_deadlock_stack=1 history_size=4
 

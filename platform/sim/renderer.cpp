@@ -38,19 +38,21 @@ Status RenderScratch::init(int w, int h, Error* err) {
     return fail(err, Status::kInvalidArgument, "render scratch: %dx%d px", w, h);
   if (width_ != 0) return fail(err, Status::kInvalidArgument, "render scratch: init called twice");
   const size_t need = 2 * (image_footprint_bytes(w, h, 1, 4) * 2 + image_footprint_bytes(w, h, 3, 4)) +
-                      image_footprint_bytes(w, h, 3, 4) + 4096;
+                      2 * image_footprint_bytes(w, h, 3, 4) + 4096;
   Status s = pool_.init(need, err);
   if (s != Status::kOk) return s;
   for (int i = 0; i < 2; ++i) {
     if ((s = pool_.alloc(w, h, 1, &depth_[i], err)) != Status::kOk) return s;
     if ((s = pool_.alloc(w, h, 1, &id_[i], err)) != Status::kOk) return s;
     if ((s = pool_.alloc(w, h, 3, &radiance_[i], err)) != Status::kOk) return s;
+    if ((s = pool_.alloc(w, h, 3, &blur_[i], err)) != Status::kOk) return s;
   }
-  if ((s = pool_.alloc(w, h, 3, &blur_, err)) != Status::kOk) return s;
   const size_t verts = static_cast<size_t>(StereoRenderer::kRings + 1) * (StereoRenderer::kSpokes + 1) * 3;
   if ((s = mesh_world_.allocate(verts, "terrain mesh", err)) != Status::kOk) return s;
-  if ((s = mesh_camera_.allocate(verts, "terrain mesh", err)) != Status::kOk) return s;
-  if ((s = mesh_outside_.allocate(verts / 3, "terrain mesh", err)) != Status::kOk) return s;
+  for (int i = 0; i < 2; ++i) {
+    if ((s = mesh_camera_[i].allocate(verts, "terrain mesh", err)) != Status::kOk) return s;
+    if ((s = mesh_outside_[i].allocate(verts / 3, "terrain mesh", err)) != Status::kOk) return s;
+  }
   if ((s = blades_.allocate(StereoRenderer::kMaxBlades, "grass stems", err)) != Status::kOk) return s;
   width_ = w;
   height_ = h;
@@ -89,16 +91,16 @@ Status StereoRenderer::init(const SimWorld* world, const StereoCalib& calib, Err
     v.target.height = h;
     v.target.stride = sc->depth_[i].stride;
     v.radiance = sc->radiance_[i];
+    v.blur = sc->blur_[i];
+    v.mesh_camera = sc->mesh_camera_[i].data();
+    v.mesh_outside = sc->mesh_outside_[i].data();
     if ((s = pool_.alloc(w, h, 3, &v.image, err)) != Status::kOk) return s;
   }
   views_[0].gain = 1.0f;
   views_[1].gain = 1.015f;
   if ((s = pool_.alloc(w, h, 1, &depth_truth_, err)) != Status::kOk) return s;
   if ((s = pool_.alloc(w, h, 1, &class_truth_, err)) != Status::kOk) return s;
-  blur_scratch_ = sc->blur_;
   mesh_world_ = sc->mesh_world_.data();
-  mesh_camera_ = sc->mesh_camera_.data();
-  mesh_outside_ = sc->mesh_outside_.data();
   blades_ = sc->blades_.data();
   // Tone curve: 1 - exp(-k L) (a soft shoulder, like film), then the sRGB-like gamma 1/2.2.
   for (int i = 0; i < 4096; ++i) {
@@ -171,8 +173,8 @@ void StereoRenderer::draw_terrain(CameraView* v) {
   const size_t n = static_cast<size_t>(kRings + 1) * (kSpokes + 1);
   const Eigen::Matrix3f& R = v->R_cam_from_world;
   const float* in = mesh_world_;
-  float* out = mesh_camera_;
-  uint8_t* outside = mesh_outside_;
+  float* out = v->mesh_camera;
+  uint8_t* outside = v->mesh_outside;
   for (size_t k = 0; k < n; ++k, in += 3, out += 3) {
     const Eigen::Vector3f p = R * (Eigen::Vector3f(in[0], in[1], in[2]) - v->origin_world);
     out[0] = p.x();
@@ -185,7 +187,7 @@ void StereoRenderer::draw_terrain(CameraView* v) {
     }
     outside[k] = code;
   }
-  const float* m = mesh_camera_;
+  const float* m = v->mesh_camera;
   const int row = kSpokes + 1;
   uint32_t drawn = 0;
   for (int i = 0; i < kRings; ++i) {
@@ -202,7 +204,7 @@ void StereoRenderer::draw_terrain(CameraView* v) {
       drawn += 2;
     }
   }
-  stats_.terrain_triangles += drawn;
+  v->terrain_triangles += drawn;
 }
 
 void StereoRenderer::draw_objects(CameraView* v) {
@@ -255,8 +257,8 @@ void StereoRenderer::draw_objects(CameraView* v) {
       if (!holes && n.x() * a[0] + n.y() * a[1] + n.z() * a[2] >= 0) continue;
       projector_.draw(v->target, a, b, d, 1u + o.first_tri[lod] + t, holes);
     }
-    stats_.object_triangles += o.tri_count[lod];
-    ++stats_.objects_drawn;
+    v->object_triangles += o.tri_count[lod];
+    ++v->objects_drawn;
   }
 }
 
@@ -340,6 +342,27 @@ void StereoRenderer::draw_blades(CameraView* v) {
   }
 }
 
+Status StereoRenderer::set_parallel_eyes(bool on, Error* err) {
+  if (on) {
+    const Status s = eyes_.start(err);
+    if (s != Status::kOk) return s;
+  }
+  parallel_ = on;
+  return Status::kOk;
+}
+
+// One eye: it reads the frame's shared terrain mesh and blades and writes only its own view (the
+// left eye also the truth images).
+void StereoRenderer::render_eye(int ci) {
+  CameraView* v = &views_[ci];
+  v->terrain_triangles = v->object_triangles = v->objects_drawn = 0;
+  draw_terrain(v);
+  draw_objects(v);
+  draw_blades(v);
+  shade(v, ci == 0, frame_, static_cast<uint32_t>(ci));
+  develop(v, frame_, static_cast<uint32_t>(ci));
+}
+
 Status StereoRenderer::render(const Eigen::Isometry3d& T_world_from_left, uint32_t frame, RenderedPair* out, Error* err) {
   if (!T_world_from_left.matrix().allFinite()) return fail(err, Status::kInvalidArgument, "render: the camera pose is not finite");
   stats_ = RenderStats();
@@ -368,13 +391,19 @@ Status StereoRenderer::render(const Eigen::Isometry3d& T_world_from_left, uint32
   build_blades(head, axis_yaw, half_span);
   stats_.grass_blades = static_cast<uint32_t>(blade_count_);
 
-  for (int ci = 0; ci < 2; ++ci) {
-    CameraView* v = &views_[ci];
-    draw_terrain(v);
-    draw_objects(v);
-    draw_blades(v);
-    shade(v, ci == 0, frame, static_cast<uint32_t>(ci));
-    develop(v, frame, static_cast<uint32_t>(ci));
+  frame_ = frame;
+  if (parallel_) {
+    eyes_.post(&StereoRenderer::eye_job, this, 1);
+    render_eye(0);
+    eyes_.wait();
+  } else {
+    render_eye(0);
+    render_eye(1);
+  }
+  for (const CameraView& v : views_) {
+    stats_.terrain_triangles += v.terrain_triangles;
+    stats_.object_triangles += v.object_triangles;
+    stats_.objects_drawn += v.objects_drawn;
   }
   out->left = views_[0].image;
   out->right = views_[1].image;

@@ -26,6 +26,7 @@
 #include "core/status.h"
 #include "platform/sim/init_array.h"
 #include "platform/sim/raster.h"
+#include "platform/sim/eye_worker.h"
 #include "platform/sim/world.h"
 
 namespace lagr::sim {
@@ -72,10 +73,10 @@ class RenderScratch {
   ImageF32 depth_[2];
   ImageF32 id_[2];  // u32 ids in f32-sized planes
   ImageF32 radiance_[2];
-  ImageF32 blur_;
+  ImageF32 blur_[2];
   InitArray<float> mesh_world_;
-  InitArray<float> mesh_camera_;
-  InitArray<uint8_t> mesh_outside_;
+  InitArray<float> mesh_camera_[2];  // per eye, so the two eyes can render at once
+  InitArray<uint8_t> mesh_outside_[2];
   InitArray<GrassBlade> blades_;
 };
 
@@ -100,6 +101,12 @@ class StereoRenderer {
   // @retval kOk, kInvalidArgument (a non-finite pose)
   Status render(const Eigen::Isometry3d& T_world_from_left, uint32_t frame, RenderedPair* out, Error* err);
 
+  // Renders the right eye in a thread of its own while the caller renders the left (the thread is
+  // started here; the frames are byte-identical either way). Off by default.
+  // @retval kOk, kIoError (no thread)
+  Status set_parallel_eyes(bool on, Error* err);
+  bool parallel_eyes() const { return parallel_; }
+
   // Seeds the sensor noise with the run's seed as well as the frame number (default 1).
   void set_noise_seed(uint32_t seed) { noise_seed_ = seed; }
   const RenderStats& stats() const { return stats_; }
@@ -116,7 +123,14 @@ class StereoRenderer {
     ImageF32 radiance;  // linear RGB
     ImageU8 image;
     float gain;
+    // The eye's own scratch and counts (the two eyes may render at once).
+    float* mesh_camera = nullptr;     // the frame's terrain mesh in this camera's frame
+    uint8_t* mesh_outside = nullptr;  // per vertex: the view planes it lies beyond
+    ImageF32 blur;
+    uint32_t terrain_triangles = 0, object_triangles = 0, objects_drawn = 0;
   };
+  void render_eye(int ci);
+  static void eye_job(void* self, int ci) { static_cast<StereoRenderer*>(self)->render_eye(ci); }
   void setup_view(CameraView* v, const Eigen::Isometry3d& T_world_from_camera);
   void build_terrain_mesh(const Eigen::Vector3f& head_world, float axis_yaw_rad, float half_span_rad);
   void build_blades(const Eigen::Vector3f& head_world, float axis_yaw_rad, float half_span_rad);
@@ -133,13 +147,13 @@ class StereoRenderer {
   CameraView views_[2];
   ImageF32 depth_truth_;
   ImageU8 class_truth_;
-  ImageF32 blur_scratch_;
   RenderScratch own_scratch_;  // unused when a shared one is given
+  EyeWorker eyes_;
+  bool parallel_ = false;
+  uint32_t frame_ = 0;  // the frame being rendered (for the eye thread)
 
   // Terrain mesh of the current frame (in the scratch).
   float* mesh_world_ = nullptr;     // (kRings + 1) * (kSpokes + 1) * 3
-  float* mesh_camera_ = nullptr;    // the same, in the current camera's frame
-  uint8_t* mesh_outside_ = nullptr; // per vertex: the view planes it lies beyond
   GrassBlade* blades_ = nullptr;
   int blade_count_ = 0;
   uint8_t tone_lut_[4096];

@@ -312,7 +312,7 @@ void StereoRenderer::develop(CameraView* v, uint32_t frame, uint32_t camera_inde
   // Lens blur [1 2 1] / 4 across, then down (edges replicate).
   for (int y = 0; y < h; ++y) {
     const float* s = v->radiance.row(y);
-    float* d = blur_scratch_.row(y);
+    float* d = v->blur.row(y);
     for (int x = 0; x < w; ++x) {
       const int xl = x > 0 ? x - 1 : 0, xr = x < w - 1 ? x + 1 : w - 1;
       for (int c = 0; c < 3; ++c) d[3 * x + c] = 0.25f * (s[3 * xl + c] + 2.0f * s[3 * x + c] + s[3 * xr + c]);
@@ -321,9 +321,9 @@ void StereoRenderer::develop(CameraView* v, uint32_t frame, uint32_t camera_inde
   const uint32_t seed = hash3(world_->course().seed ^ hash_u32(noise_seed_), frame, camera_index);
   const float gain = v->gain * 512.0f;  // radiance to tone-table index (8 / 4096 per step)
   for (int y = 0; y < h; ++y) {
-    const float* up = blur_scratch_.row(y > 0 ? y - 1 : 0);
-    const float* mid = blur_scratch_.row(y);
-    const float* down = blur_scratch_.row(y < h - 1 ? y + 1 : h - 1);
+    const float* up = v->blur.row(y > 0 ? y - 1 : 0);
+    const float* mid = v->blur.row(y);
+    const float* down = v->blur.row(y < h - 1 ? y + 1 : h - 1);
     uint8_t* o = v->image.row(y);
     for (int x = 0; x < w; ++x) {
       const uint32_t bits = hash3(seed, static_cast<uint32_t>(x), static_cast<uint32_t>(y));

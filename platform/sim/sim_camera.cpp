@@ -23,6 +23,8 @@ Status SimStereoCamera::init(SimRobot* robot, SimClock* clock, int head, uint64_
   if (s != Status::kOk) return s;
   if ((s = renderer_.init(&robot->world(), calib_, err, scratch)) != Status::kOk) return s;
   renderer_.set_noise_seed(static_cast<uint32_t>(robot->seed() ^ (robot->seed() >> 32)));
+  // Two cores render a pair in about one eye's time; the frames are the same bytes.
+  if ((s = renderer_.set_parallel_eyes(true, err)) != Status::kOk) return s;
   // The first exposure: the first period boundary plus phase not before now.
   const uint64_t now = robot->now_us();
   next_us_ = now - now % period_us + phase_us;

@@ -114,6 +114,32 @@ TEST(StereoRenderer, RenderingDoesNotTouchTheHeap) {
   EXPECT_EQ(count.allocations(), 0u);
 }
 
+// The right eye in its own thread: the same bytes as eye after eye, frame after frame, with no heap.
+TEST(StereoRenderer, ParallelEyesRenderTheSameBytesAsOneEyeAfterTheOther) {
+  const SimWorld& w = wooded();
+  const StereoCalib calib = lagr_head_calib(0, w.course().camera_roll_deg);
+  StereoRenderer seq, par;
+  Error err;
+  ASSERT_EQ(seq.init(&w, calib, &err), Status::kOk) << err.message;
+  ASSERT_EQ(par.init(&w, calib, &err), Status::kOk) << err.message;
+  ASSERT_EQ(par.set_parallel_eyes(true, &err), Status::kOk) << err.message;
+  EXPECT_TRUE(par.parallel_eyes());
+  const double poses[3][3] = {{62, 6.2, 0.4}, {10, 0, 0}, {70, 8, 0.3}};
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Isometry3d T = camera_pose(w, calib, poses[i][0], poses[i][1], poses[i][2]);
+    RenderedPair a, b;
+    ASSERT_EQ(seq.render(T, 3 + i, &a, &err), Status::kOk);
+    testing::AllocCounter count;
+    ASSERT_EQ(par.render(T, 3 + i, &b, &err), Status::kOk);
+    EXPECT_EQ(count.allocations(), 0u);
+    EXPECT_EQ(hash_pair(a), hash_pair(b)) << "pose " << i;
+    EXPECT_NE(hash_image<uint8_t>(b.left), hash_image<uint8_t>(b.right));
+    EXPECT_EQ(seq.stats().terrain_triangles, par.stats().terrain_triangles);
+    EXPECT_EQ(seq.stats().object_triangles, par.stats().object_triangles);
+    EXPECT_GT(par.stats().object_triangles, 0u);
+  }
+}
+
 TEST(StereoRenderer, GroundTruthDepthPutsGroundPixelsOnTheTerrain) {
   const SimWorld& w = wooded();
   const StereoCalib calib = lagr_head_calib(0, w.course().camera_roll_deg);
