@@ -37,6 +37,8 @@ Status RenderWorker::init(const sim::SimWorld* world, const StereoCalib* calib, 
     if (s != Status::kOk) return s;
     if ((s = renderer_[i].init(world, calib[i], err)) != Status::kOk) return s;
     renderer_[i].set_noise_seed(noise_seed);
+    // The right eye in a thread of its own: a pair reaches the controller about one eye sooner.
+    if ((s = renderer_[i].set_parallel_eyes(true, err)) != Status::kOk) return s;
     if (calib[i].width_px > w) w = calib[i].width_px;
     if (calib[i].height_px > h) h = calib[i].height_px;
   }

@@ -32,7 +32,7 @@ struct RenderedMessages {
   uint32_t sequence = 0;
   const uint8_t* msg[2] = {};  // left, right: header + JPEG
   size_t bytes[2] = {};
-  double render_cpu_ms = 0;    // render + encode, this thread's CPU time
+  double render_cpu_ms = 0;    // render + encode, this thread's CPU time (not the right eye's, which renders in its own thread)
   double render_wall_ms = 0;
 };
 

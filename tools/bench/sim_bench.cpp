@@ -67,6 +67,17 @@ void bench_sim_render() {
   // The thread's CPU time too: on the shared machine wall time swells with the load, CPU time
   // much less.
   report("sim_render_stereo_cpu_ms", stats_of(cpu, kReps));
+  // The right eye in its own thread (as the simulated heads run): the pair's wall time on two cores.
+  if (renderer.set_parallel_eyes(true, &err) != Status::kOk) {
+    report("sim_render_stereo_parallel_ms", NAN);
+    return;
+  }
+  const Stats par = time_ms([&] {
+    renderer.render(poses[k % 4], static_cast<uint32_t>(k), &pair, nullptr);
+    keep(pair.left.data);
+    ++k;
+  }, kReps, 4);
+  report("sim_render_stereo_parallel_ms", par);
 }
 
 LAGR_BENCH("sim_render_stereo", bench_sim_render);
