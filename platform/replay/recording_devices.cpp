@@ -1,5 +1,6 @@
 #include "platform/replay/recording_devices.h"
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 
@@ -10,9 +11,8 @@
 namespace lagr::replay {
 
 void warn_log_failure(const logfmt::LogWriter& log, const Error& err) {
-  static bool warned = false;
-  if (warned) return;
-  warned = true;
+  static std::atomic<bool> warned{false};  // the loop's and the device thread's writers may both fail
+  if (warned.exchange(true)) return;
   LAGR_LOG_WARN("%s: recording failed (%s); the run goes on, the log may be incomplete", log.name(), err.message);
 }
 

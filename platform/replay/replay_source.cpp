@@ -37,6 +37,17 @@ bool ReplaySource::exhausted() const {
   }
 }
 
+bool ReplaySource::peek(logfmt::RecordView* out) const {
+  if (ended_ || diverged_) return false;
+  logfmt::LogReader ahead = reader_;
+  logfmt::LogDamage d;
+  for (;;) {
+    const logfmt::ReadEvent e = ahead.next(out, &d);
+    if (e == logfmt::ReadEvent::kRecord) return true;
+    if (e == logfmt::ReadEvent::kEnd || d.tail) return false;
+  }
+}
+
 Status ReplaySource::open(const uint8_t* data, size_t bytes, const char* name, Error* err) {
   name_ = name;
   reader_ = logfmt::LogReader(data, bytes);

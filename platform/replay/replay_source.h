@@ -50,6 +50,10 @@ class ReplaySource {
   bool check_output(uint16_t stream, const uint8_t* payload, size_t bytes, uint64_t t_us, size_t skip,
                     logfmt::RecordView* recorded);
 
+  // The next intact record without consuming it (damage on the way is not counted until it is
+  // read). False at the end, after a divergence, or past the end.
+  bool peek(logfmt::RecordView* out) const;
+
   bool ended() const { return ended_; }
   // True when no intact record is left (looks ahead without consuming).
   bool exhausted() const;

@@ -1,7 +1,8 @@
 // `lagr log info DIR|FILE`: what a log holds (src/log/README.md): its size and duration, each
 // stream's records, bytes, rate and gaps, damaged stretches (offset, stream, bytes skipped) and
 // where a torn tail stopped the reader. Exit status 0 for an intact log, 1 for a damaged one or
-// an unreadable file.
+// an unreadable file. For a folder with a devices.log beside lagr.log (a robot run: the serial
+// bytes and CAN frames, app/run_log.h) the same summary follows for that file.
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -16,10 +17,12 @@ namespace lagr::app {
 namespace {
 
 // DIR/lagr.log for a folder, the path itself for a file.
-void log_path(const char* arg, char* out, size_t cap) {
+bool log_path(const char* arg, char* out, size_t cap) {
   struct stat st;
-  if (stat(arg, &st) == 0 && S_ISDIR(st.st_mode)) snprintf(out, cap, "%s/%s", arg, kLogFileName);
+  const bool dir = stat(arg, &st) == 0 && S_ISDIR(st.st_mode);
+  if (dir) snprintf(out, cap, "%s/%s", arg, kLogFileName);
   else snprintf(out, cap, "%s", arg);
+  return dir;
 }
 
 void print_damage(const char* what, const logfmt::LogDamage& d) {
@@ -28,13 +31,8 @@ void print_damage(const char* what, const logfmt::LogDamage& d) {
          logfmt::parse_result_name(d.why));
 }
 
-int run_log(int argc, char** argv) {
-  if (argc != 3 || strcmp(argv[1], "info") != 0) {
-    fprintf(stderr, "usage: lagr log info DIR|FILE\n");
-    return 2;
-  }
-  char path[1200];
-  log_path(argv[2], path, sizeof path);
+// One file's summary. @return 0 intact, 1 damaged or unreadable
+int summarize_file(const char* path) {
   platform::linux_os::MappedFile file;
   Error err;
   if (file.open(path, &err) != Status::kOk) {
@@ -62,6 +60,22 @@ int run_log(int argc, char** argv) {
   if (s.torn_tail) print_damage("torn_tail", s.tail);
   else printf("torn_tail: none\n");
   return s.header_ok && s.damaged == 0 && !s.torn_tail ? 0 : 1;
+}
+
+int run_log(int argc, char** argv) {
+  if (argc != 3 || strcmp(argv[1], "info") != 0) {
+    fprintf(stderr, "usage: lagr log info DIR|FILE\n");
+    return 2;
+  }
+  char path[1200];
+  const bool dir = log_path(argv[2], path, sizeof path);
+  int rc = summarize_file(path);
+  // A robot run's folder also holds the device thread's log (serial bytes, CAN frames).
+  char devices[1200];
+  snprintf(devices, sizeof devices, "%s/%s", argv[2], kDeviceLogFileName);
+  struct stat st;
+  if (dir && stat(devices, &st) == 0) rc |= summarize_file(devices);
+  return rc;
 }
 
 }  // namespace

@@ -5,7 +5,8 @@
 // long-range frame is compared with the recorded one, byte for byte. It writes the live run's
 // pictures (map_NNNN.png, panel_NNNN.png on the same schedule; trajectory.png with the pose
 // filter's path, the truth being the simulator's) and replay.json, and ends with
-//   replay: cycles=N wheel_commands=N map_hashes=N mismatched=N stop="..."
+//   replay: cycles=N records=N wheel_commands=N map_hashes=N schedule_events=N mismatched=N cpu_s=S stop="..."
+// (a threaded robot log: schedule_events are its handoffs and adoptions, long_range_schedule_log.h)
 // Exit status 0 when everything matched, 1 on a mismatch, divergence or unreadable log.
 #include <sys/stat.h>
 #include <time.h>
@@ -17,6 +18,7 @@
 #include "app/command.h"
 #include "app/long_range_setup.h"
 #include "app/logged_vehicle_io.h"
+#include "app/long_range_schedule_log.h"
 #include "app/run_log.h"
 #include "app/run_pictures.h"
 #include "control/driving_loop.h"
@@ -59,6 +61,8 @@ Status read_config(const replay::ReplaySource& src, control::DrivingLoopParams* 
     return fail(err, Status::kBadFormat, "log config: a loop key is missing or malformed (long_range, long_range_hz, "
                                          "origin, goal, seed, snapshots, head_count)");
   lp->ekf.has_origin = true;
+  Status es = read_loop_extras(t, n, lp, err);
+  if (es != Status::kOk) return es;
   for (int i = 0; i < dev->head_count; ++i) {
     Status s = config_calib(t, n, i, &dev->calib[i], err);
     if (s != Status::kOk) return s;
@@ -125,11 +129,21 @@ int run_replay(int argc, char** argv) {
     }
     dev.heads[i] = heads[i];
   }
-  // The controller exactly as cmd_run.cpp builds it.
-  static control::SupervisorGate gate(control::loop_safety_params(true));
+  // The threaded robot loop's schedule: its worker runs inline, adopted where the log says.
+  static ReplayLongRangeSchedule schedule(&src);
+  if (lp.long_range && lp.threaded_long_range) dev.schedule = &schedule;
+  // The controller exactly as cmd_run.cpp (or run_linux.cpp, from the keys it adds) builds it.
+  control::SafetyParams sp = control::loop_safety_params(lp.alternate_heads);
+  map::PolarGeometryParams gp;
+  if (read_safety_config(src.config_text(), src.config_bytes(), &sp, &err) != Status::kOk ||
+      read_geometry_config(src.config_text(), src.config_bytes(), &gp, &err) != Status::kOk) {
+    fprintf(stderr, "replay: %s: %s\n", path, err.message);
+    return 1;
+  }
+  static control::SupervisorGate gate(sp);
   dev.gate = &gate;
   map::PolarGeometry geometry;
-  if (map::make_polar_geometry(map::PolarGeometryParams(), &geometry, &err) != Status::kOk) {
+  if (map::make_polar_geometry(gp, &geometry, &err) != Status::kOk) {
     fprintf(stderr, "replay: %s\n", err.message);
     return 1;
   }
@@ -176,11 +190,14 @@ int run_replay(int argc, char** argv) {
     if (src.ended() || src.diverged()) break;  // the log ended inside this cycle: it is not compared further
     ++done.cycles;
     if (rep.long_range_ran) {
-      uint8_t payload[32];
-      logfmt::ByteSink sink(payload, sizeof payload);
-      logfmt::encode_map_hash(hash_long_range(loop), &sink);
-      logfmt::RecordView recorded;
-      src.check_output(logfmt::kMapHash, payload, sink.size(), rep.t_us, 0, &recorded);
+      // Threaded: the schedule checked the map hash when the frame was adopted.
+      if (dev.schedule == nullptr) {
+        uint8_t payload[32];
+        logfmt::ByteSink sink(payload, sizeof payload);
+        logfmt::encode_map_hash(hash_long_range(loop), &sink);
+        logfmt::RecordView recorded;
+        src.check_output(logfmt::kMapHash, payload, sink.size(), rep.t_us, 0, &recorded);
+      }
       if (snapshots > 0 && loop.long_range_frames() - lr_frames_at_snapshot >= static_cast<uint64_t>(snapshots)) {
         lr_frames_at_snapshot = loop.long_range_frames();
         if (pictures.write_map_snapshot(loop, rep, snapshot_index++, &err) != Status::kOk)
@@ -214,6 +231,7 @@ int run_replay(int argc, char** argv) {
     fprintf(f,
             "{\n  \"log\": \"%s\",\n  \"cycles\": %llu,\n  \"records_read\": %llu,\n  \"wheel_commands_compared\": %llu,\n"
             "  \"wheel_commands_mismatched\": %llu,\n  \"map_hashes_compared\": %llu,\n  \"map_hashes_mismatched\": %llu,\n"
+            "  \"schedule_events_compared\": %llu,\n  \"schedule_events_mismatched\": %llu,\n"
             "  \"outputs_after_log_end\": %llu,\n  \"first_mismatch\": \"%s\",\n  \"damaged_records\": %d,\n"
             "  \"torn_tail\": %s,\n  \"tail_offset\": %llu,\n  \"stop\": \"%s\",\n  \"cpu_s\": %.2f\n}\n",
             path, static_cast<unsigned long long>(done.cycles), static_cast<unsigned long long>(src.records_read()),
@@ -221,6 +239,8 @@ int run_replay(int argc, char** argv) {
             static_cast<unsigned long long>(oc.mismatched_by_stream[logfmt::kWheelCommand]),
             static_cast<unsigned long long>(oc.compared_by_stream[logfmt::kMapHash]),
             static_cast<unsigned long long>(oc.mismatched_by_stream[logfmt::kMapHash]),
+            static_cast<unsigned long long>(oc.compared_by_stream[logfmt::kLongRangeSchedule]),
+            static_cast<unsigned long long>(oc.mismatched_by_stream[logfmt::kLongRangeSchedule]),
             static_cast<unsigned long long>(oc.unrecorded), oc.first_mismatch, src.damaged(),
             src.torn_tail() ? "true" : "false", static_cast<unsigned long long>(src.tail_offset()), stop, done.cpu_s);
     fclose(f);
@@ -233,10 +253,12 @@ int run_replay(int argc, char** argv) {
            static_cast<unsigned long long>(d.offset), d.stream_known ? logfmt::stream_name(d.stream) : "unknown stream");
   }
   if (oc.mismatched) printf("replay: first mismatch: %s\n", oc.first_mismatch);
-  printf("replay: cycles=%llu wheel_commands=%llu map_hashes=%llu mismatched=%llu cpu_s=%.2f stop=\"%s\"\n",
-         static_cast<unsigned long long>(done.cycles),
+  printf("replay: cycles=%llu records=%llu wheel_commands=%llu map_hashes=%llu schedule_events=%llu mismatched=%llu "
+         "cpu_s=%.2f stop=\"%s\"\n",
+         static_cast<unsigned long long>(done.cycles), static_cast<unsigned long long>(src.records_read()),
          static_cast<unsigned long long>(oc.compared_by_stream[logfmt::kWheelCommand]),
          static_cast<unsigned long long>(oc.compared_by_stream[logfmt::kMapHash]),
+         static_cast<unsigned long long>(oc.compared_by_stream[logfmt::kLongRangeSchedule]),
          static_cast<unsigned long long>(oc.mismatched), done.cpu_s, stop);
   return oc.mismatched == 0 && !src.diverged() ? 0 : 1;
 }

@@ -325,7 +325,7 @@ int run_run(int argc, char** argv) {
 
 LAGR_COMMAND("run",
              "[--course NAME] [--long-range on|off] [--long-range-hz HZ] [--seed N] [--out DIR] [--max-time-s S] "
-             "[--realtime on|off] [--log DIR] | --platform linux --config FILE",
+             "[--realtime on|off] [--log DIR] | --platform linux --config FILE [--log DIR]",
              "drive the simulated robot (or, --platform linux, the devices a configuration names) to the course's goal with the controller (default wooded-path, out/)",
              run_run);
 

@@ -28,7 +28,7 @@ void LinuxRobot::shutdown() {
   if (vehicle_) vehicle_->stop();
 }
 
-Status LinuxRobot::init(const char* path, Error* err) {
+Status LinuxRobot::init(const char* path, Error* err, DeviceRecorder* recorder) {
   Status s = cfg_.load_file(path, err);
   if (s != Status::kOk) return s;
   // Every module's reader, as check-config runs them: a wrong key is an error before a wheel turns.
@@ -83,7 +83,11 @@ Status LinuxRobot::init(const char* path, Error* err) {
     if ((s = socket_can_.open(devices_.can, err)) != Status::kOk) return s;
     can_ = &socket_can_;
   }
-  vehicle_ = new (std::nothrow) LinuxVehicleIo(vio, &clock_, &gps_, &imu_, can_);
+  platform::SerialPort* gps = &gps_;
+  platform::SerialPort* imu = &imu_;
+  platform::CanBus* can = can_;
+  if (recorder != nullptr) recorder->wrap(&gps, &imu, &can);
+  vehicle_ = new (std::nothrow) LinuxVehicleIo(vio, &clock_, gps, imu, can);
   if (vehicle_ == nullptr) return fail(err, Status::kOutOfMemory, "linux platform: no memory for the vehicle io");
   return vehicle_->start(err);
 }

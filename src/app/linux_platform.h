@@ -10,6 +10,7 @@
 #pragma once
 
 #include "app/linux_vehicle_io.h"
+#include "app/run_log.h"
 #include "control/driving_loop.h"
 #include "control/safety.h"
 #include "core/config.h"
@@ -36,10 +37,12 @@ class LinuxRobot {
   LinuxRobot(const LinuxRobot&) = delete;
   LinuxRobot& operator=(const LinuxRobot&) = delete;
 
-  // Reads the configuration, opens every device and starts the vehicle io's thread.
+  // Reads the configuration, opens every device and starts the vehicle io's thread. recorder
+  // (`--log`, opened): its decorators go around the serial ports and the CAN bus before the
+  // thread starts.
   // @retval kOk, or the first reader's / device's status (the message names the file:line or
   //         the device); kInvalidArgument also when [pose] has no origin or [goal] no waypoint
-  Status init(const char* config_path, Error* err);
+  Status init(const char* config_path, Error* err, DeviceRecorder* recorder = nullptr);
 
   // The loop's devices: clock, heads with their calibrations, the vehicle io (gate left null).
   control::LoopDevices loop_devices();

@@ -10,6 +10,7 @@
 
 #include "app/linux_platform.h"
 #include "app/long_range_setup.h"
+#include "app/run_log.h"
 #include "control/driving_loop.h"
 #include "control/supervisor_gate.h"
 #include "core/cpu_clock.h"
@@ -65,9 +66,26 @@ int run_on_linux(const Args& args) {
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
 
+  // --log DIR: the loop's inputs, outputs and schedule in DIR/lagr.log; the device thread's
+  // serial bytes and CAN frames in DIR/devices.log (run_log.h).
+  const char* log_dir = args.get("log");
+  RunLogSettings log_settings;
+  if (!parse_run_log_settings(args.get("log-jpeg-quality"), args.get("log-sync"), &log_settings)) return 2;
   Error err;
+  static DeviceRecorder device_log;
   static LinuxRobot robot;
-  if (robot.init(config, &err) != Status::kOk) {
+  if (log_dir != nullptr) {
+    RunConfigText dc;
+    dc.add("platform", "linux");
+    dc.add("log", "devices");
+    dc.add("config", "%s", config);
+    dc.add("course", "%s", label);
+    if (device_log.open(log_dir, dc, log_settings, &robot.clock(), &err) != Status::kOk) {
+      fprintf(stderr, "run: %s\n", err.message);
+      return 1;
+    }
+  }
+  if (robot.init(config, &err, log_dir != nullptr ? &device_log : nullptr) != Status::kOk) {
     fprintf(stderr, "run: %s\n", err.message);
     return 1;
   }
@@ -107,6 +125,22 @@ int run_on_linux(const Args& args) {
     fprintf(stderr, "run: %s\n", err.message);
     return 1;
   }
+  static RunRecorder recorder;
+  if (log_dir != nullptr) {
+    RunConfigText rc;
+    rc.add("platform", "linux");
+    rc.add("config", "%s", config);
+    rc.add("course", "%s", label);
+    rc.add("seed", "%d", seed);
+    rc.add("snapshots", "%d", 0);  // the robot writes no pictures
+    add_loop_config(lp, dev, robot.goal_lat_deg(), robot.goal_lon_deg(), &rc);
+    add_safety_config(sp, &rc);
+    add_geometry_config(robot.geometry_params(), &rc);
+    if (recorder.open(log_dir, rc, log_settings, &dev, &err) != Status::kOk) {
+      fprintf(stderr, "run: %s\n", err.message);
+      return 1;
+    }
+  }
   static control::DrivingLoop loop;
   loop.set_cpu_clock(thread_cpu_ms);  // each thread's CPU time: the worker's frames are timed in the worker
   if (loop.init(lp, dev, geometry, robot.goal_lat_deg(), robot.goal_lon_deg(), far, &err) != Status::kOk) {
@@ -136,6 +170,7 @@ int run_on_linux(const Args& args) {
       fprintf(stderr, "run: %s\n", err.message);
       break;
     }
+    recorder.after_step(loop, rep);
     if (rep.frame) {
       ++frames;
       const platform::linux_os::SocketStereoCamera* sc = robot.socket_head(rep.head);
@@ -163,6 +198,14 @@ int run_on_linux(const Args& args) {
   }
   loop.stop();
   robot.shutdown();
+  if (recorder.is_open()) {
+    if (recorder.close(&err) != Status::kOk) fprintf(stderr, "run: %s\n", err.message);
+    if (device_log.close(&err) != Status::kOk) fprintf(stderr, "run: %s\n", err.message);
+    printf("log: %s: %llu records, %.1f MB; %s: %llu records, %.1f MB\n", recorder.path(),
+           static_cast<unsigned long long>(recorder.stats().records), recorder.stats().bytes * 1e-6,
+           device_log.path(), static_cast<unsigned long long>(device_log.stats().records),
+           device_log.stats().bytes * 1e-6);
+  }
   const LinuxVehicleIoStats vs = robot.vehicle().stats();
   const bool reached = goal_time_us != 0;
   const double time_s = ((reached ? goal_time_us : clock.now_us()) - start_us) * 1e-6;

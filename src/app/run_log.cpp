@@ -6,6 +6,7 @@
 #include <cstring>
 #include <new>
 
+#include "app/long_range_schedule_log.h"
 #include "kernels/registry.h"
 #include "log/log_streams.h"
 #include "platform/sim/frame_files.h"
@@ -25,7 +26,58 @@ constexpr CalibField kCalibFields[] = {
     {"pitch_down_rad", &StereoCalib::pitch_down_rad}, {"roll_rad", &StereoCalib::roll_rad},
 };
 
-uint64_t mix_f32(uint64_t h, float v) { return logfmt::fnv1a64(h, &v, sizeof v); }
+// The pose filter's tuning (the origin has its own keys), the gate's watchdogs, the map's geometry.
+struct EkfField {
+  const char* key;
+  double pose::PoseEkfParams::*field;
+};
+constexpr EkfField kEkfFields[] = {
+    {"ekf_gyro_noise_radps", &pose::PoseEkfParams::gyro_noise_radps},
+    {"ekf_gyro_bias_walk_radps2", &pose::PoseEkfParams::gyro_bias_walk_radps2},
+    {"ekf_accel_noise_mps2", &pose::PoseEkfParams::accel_noise_mps2},
+    {"ekf_odo_speed_sigma_mps", &pose::PoseEkfParams::odo_speed_sigma_mps},
+    {"ekf_odo_yaw_rate_sigma_radps", &pose::PoseEkfParams::odo_yaw_rate_sigma_radps},
+    {"ekf_track_width_m", &pose::PoseEkfParams::track_width_m},
+    {"ekf_gps_sigma_m", &pose::PoseEkfParams::gps_sigma_m},
+    {"ekf_gps_speed_sigma_mps", &pose::PoseEkfParams::gps_speed_sigma_mps},
+    {"ekf_gps_track_sigma_deg", &pose::PoseEkfParams::gps_track_sigma_deg},
+    {"ekf_gps_track_min_speed_mps", &pose::PoseEkfParams::gps_track_min_speed_mps},
+    {"ekf_gate_chi2_1dof", &pose::PoseEkfParams::gate_chi2_1dof},
+    {"ekf_gate_chi2_2dof", &pose::PoseEkfParams::gate_chi2_2dof},
+    {"ekf_reject_timeout_s", &pose::PoseEkfParams::reject_timeout_s},
+    {"ekf_initial_yaw_rad", &pose::PoseEkfParams::initial_yaw_rad},
+    {"ekf_initial_yaw_sigma_rad", &pose::PoseEkfParams::initial_yaw_sigma_rad},
+};
+struct SafetyU64Field {
+  const char* key;
+  uint64_t control::SafetyParams::*field;
+};
+constexpr SafetyU64Field kSafetyU64Fields[] = {
+    {"safety_drive_heartbeat_timeout_us", &control::SafetyParams::drive_heartbeat_timeout_us},
+    {"safety_io_node_timeout_us", &control::SafetyParams::io_node_timeout_us},
+    {"safety_camera_timeout_us", &control::SafetyParams::camera_timeout_us},
+    {"safety_resume_hold_us", &control::SafetyParams::resume_hold_us},
+};
+struct GeometryField {
+  const char* key;
+  double map::PolarGeometryParams::*field;
+};
+constexpr GeometryField kGeometryFields[] = {
+    {"map_cell_res_m", &map::PolarGeometryParams::cell_res_m},
+    {"map_disc_radius_m", &map::PolarGeometryParams::disc_radius_m},
+    {"map_camera_height_m", &map::PolarGeometryParams::camera_height_m},
+    {"map_ray_height_at_rmin_m", &map::PolarGeometryParams::ray_height_at_rmin_m},
+};
+
+bool config_u64(const char* text, size_t bytes, const char* key, uint64_t* out) {
+  char v[32];
+  if (!config_value(text, bytes, key, v, sizeof v)) return false;
+  char* end = nullptr;
+  const unsigned long long n = strtoull(v, &end, 10);
+  if (end == v || *end != '\0') return false;
+  *out = n;
+  return true;
+}
 
 }  // namespace
 
@@ -122,24 +174,8 @@ Status config_calib(const char* text, size_t bytes, int head, StereoCalib* out, 
 logfmt::MapHashRecord hash_long_range(const control::DrivingLoop& loop) {
   logfmt::MapHashRecord r;
   r.long_range_frames = loop.long_range_frames();
-  const map::PolarMap& m = loop.long_range().map();
-  uint64_t h = logfmt::kFnvOffset;
-  for (int i = 0; i < m.cell_count(); ++i) {
-    const map::MapCell& c = m.cell(i);
-    h = logfmt::fnv1a64(h, &c.t_us, sizeof c.t_us);
-    h = mix_f32(h, c.x_m);
-    h = mix_f32(h, c.y_m);
-    h = logfmt::fnv1a64(h, c.classifier_q8, sizeof c.classifier_q8);
-    h = logfmt::fnv1a64(h, c.stereo_q8, sizeof c.stereo_q8);
-  }
-  r.map_hash = h;
-  uint64_t g = logfmt::kFnvOffset;
-  if (const plan::CostToGoalResult* f = loop.goal_field()) {
-    g = logfmt::fnv1a64(g, &f->t_us, sizeof f->t_us);
-    g = logfmt::fnv1a64(g, f->cost_m, sizeof(float) * static_cast<size_t>(f->cells));
-    g = logfmt::fnv1a64(g, f->map_cost, static_cast<size_t>(f->cells));
-  }
-  r.cost_to_goal_hash = g;
+  r.map_hash = hash_map_cells(loop.long_range().map());
+  r.cost_to_goal_hash = hash_cost_to_goal(loop.goal_field());
   return r;
 }
 
@@ -152,6 +188,11 @@ void add_loop_config(const control::DrivingLoopParams& lp, const control::LoopDe
   out->add_double("origin_alt_m", lp.ekf.origin_alt_m);
   out->add_double("goal_lat_deg", goal_lat_deg);
   out->add_double("goal_lon_deg", goal_lon_deg);
+  out->add("threaded_long_range", "%s", lp.threaded_long_range ? "on" : "off");
+  out->add("alternate_heads", "%s", lp.alternate_heads ? "on" : "off");
+  out->add("grab_timeout_us", "%llu", static_cast<unsigned long long>(lp.grab_timeout_us));
+  out->add("camera_timeouts_for_fault", "%d", lp.camera_timeouts_for_fault);
+  for (const EkfField& f : kEkfFields) out->add_double(f.key, lp.ekf.*f.field);
   out->add("head_count", "%d", dev.head_count);
   for (int i = 0; i < dev.head_count; ++i) out->add_calib(i, dev.calib[i]);
   char kernels[2048];
@@ -159,6 +200,64 @@ void add_loop_config(const control::DrivingLoopParams& lp, const control::LoopDe
   for (char* p = kernels; *p; ++p)
     if (*p == '\n') *p = ';';
   out->add("kernels", "%s", kernels);
+}
+
+void add_safety_config(const control::SafetyParams& sp, RunConfigText* out) {
+  for (const SafetyU64Field& f : kSafetyU64Fields)
+    out->add(f.key, "%llu", static_cast<unsigned long long>(sp.*f.field));
+  out->add_double("safety_resume_max_command_mps", sp.resume_max_command_mps);
+  out->add("safety_camera_heads", "%d", sp.camera_heads);
+}
+
+void add_geometry_config(const map::PolarGeometryParams& g, RunConfigText* out) {
+  for (const GeometryField& f : kGeometryFields) out->add_double(f.key, g.*f.field);
+  out->add("map_hyperbolic_rings", "%d", g.hyperbolic_rings);
+  out->add("map_bearing_bins", "%d", g.bearing_bins);
+}
+
+Status read_loop_extras(const char* t, size_t n, control::DrivingLoopParams* lp, Error* err) {
+  char v[16];
+  if (config_value(t, n, "threaded_long_range", v, sizeof v)) lp->threaded_long_range = strcmp(v, "on") == 0;
+  if (config_value(t, n, "alternate_heads", v, sizeof v)) lp->alternate_heads = strcmp(v, "on") == 0;
+  if (config_value(t, n, "grab_timeout_us", v, sizeof v) && !config_u64(t, n, "grab_timeout_us", &lp->grab_timeout_us))
+    return fail(err, Status::kBadFormat, "log config: grab_timeout_us is malformed");
+  if (config_value(t, n, "camera_timeouts_for_fault", v, sizeof v) &&
+      !config_int(t, n, "camera_timeouts_for_fault", &lp->camera_timeouts_for_fault))
+    return fail(err, Status::kBadFormat, "log config: camera_timeouts_for_fault is malformed");
+  for (const EkfField& f : kEkfFields) {
+    char w[64];
+    if (config_value(t, n, f.key, w, sizeof w) && !config_double(t, n, f.key, &(lp->ekf.*f.field)))
+      return fail(err, Status::kBadFormat, "log config: %s is malformed", f.key);
+  }
+  return Status::kOk;
+}
+
+Status read_safety_config(const char* t, size_t n, control::SafetyParams* sp, Error* err) {
+  char v[64];
+  for (const SafetyU64Field& f : kSafetyU64Fields)
+    if (config_value(t, n, f.key, v, sizeof v) && !config_u64(t, n, f.key, &(sp->*f.field)))
+      return fail(err, Status::kBadFormat, "log config: %s is malformed", f.key);
+  double d = 0;
+  if (config_value(t, n, "safety_resume_max_command_mps", v, sizeof v)) {
+    if (!config_double(t, n, "safety_resume_max_command_mps", &d))
+      return fail(err, Status::kBadFormat, "log config: safety_resume_max_command_mps is malformed");
+    sp->resume_max_command_mps = static_cast<float>(d);
+  }
+  if (config_value(t, n, "safety_camera_heads", v, sizeof v) && !config_int(t, n, "safety_camera_heads", &sp->camera_heads))
+    return fail(err, Status::kBadFormat, "log config: safety_camera_heads is malformed");
+  return Status::kOk;
+}
+
+Status read_geometry_config(const char* t, size_t n, map::PolarGeometryParams* g, Error* err) {
+  char v[64];
+  for (const GeometryField& f : kGeometryFields)
+    if (config_value(t, n, f.key, v, sizeof v) && !config_double(t, n, f.key, &(g->*f.field)))
+      return fail(err, Status::kBadFormat, "log config: %s is malformed", f.key);
+  if (config_value(t, n, "map_hyperbolic_rings", v, sizeof v) && !config_int(t, n, "map_hyperbolic_rings", &g->hyperbolic_rings))
+    return fail(err, Status::kBadFormat, "log config: map_hyperbolic_rings is malformed");
+  if (config_value(t, n, "map_bearing_bins", v, sizeof v) && !config_int(t, n, "map_bearing_bins", &g->bearing_bins))
+    return fail(err, Status::kBadFormat, "log config: map_bearing_bins is malformed");
+  return Status::kOk;
 }
 
 bool parse_run_log_settings(const char* quality, const char* sync, RunLogSettings* out) {
@@ -209,16 +308,54 @@ Status RunRecorder::open(const char* dir, const RunConfigText& config, const Run
   }
   dev->clock = clock_.get();
   dev->io = io_.get();
+  schedule_.reset(new (std::nothrow) RecordingLongRangeSchedule(&writer_));
+  if (!schedule_) return fail(err, Status::kOutOfMemory, "run log: no memory for the recorders");
+  dev->schedule = schedule_.get();  // told only in threaded mode
   for (int i = 0; i < dev->head_count; ++i) dev->heads[i] = heads_[i].get();
   return Status::kOk;
 }
 
 void RunRecorder::after_step(const control::DrivingLoop& loop, const control::CycleReport& r) {
-  if (!writer_.ready() || !r.long_range_ran) return;
+  // Threaded: the map hash is the schedule's, per adopted frame (long_range_schedule_log.h).
+  if (!writer_.ready() || !r.long_range_ran || loop.params().threaded_long_range) return;
   logfmt::ByteSink& sink = writer_.begin(logfmt::kMapHash, r.t_us);
   logfmt::encode_map_hash(hash_long_range(loop), &sink);
   Error err;
   if (writer_.commit(&err) != Status::kOk) replay::warn_log_failure(writer_, err);
+}
+
+Status DeviceRecorder::open(const char* dir, const RunConfigText& config, const RunLogSettings& settings,
+                            platform::Clock* stamp, Error* err) {
+  if (writer_.ready()) return fail(err, Status::kInvalidArgument, "device log: open called twice");
+  if (!config.ok() || stamp == nullptr)
+    return fail(err, Status::kInvalidArgument, "device log: no clock, or the config is over %zu bytes",
+                RunConfigText::kCapacity);
+  Status s = sim::make_dirs(dir, err);
+  if (s != Status::kOk) return s;
+  snprintf(path_, sizeof path_, "%s/%s", dir, kDeviceLogFileName);
+  if ((s = file_.create(path_, err)) != Status::kOk) return s;
+  logfmt::LogWriterParams wp;
+  wp.sync = settings.sync;
+  wp.max_payload_bytes = 64u << 10;  // a serial read or a CAN frame
+  if ((s = writer_.init(&file_, wp, err)) != Status::kOk) return s;
+  stamp_ = stamp;
+  return writer_.append(logfmt::kConfig, 0, config.text(), config.bytes(), err);
+}
+
+void DeviceRecorder::wrap(platform::SerialPort** gps, platform::SerialPort** imu, platform::CanBus** can) {
+  if (!writer_.ready()) return;
+  gps_.reset(new (std::nothrow) replay::RecordingSerialPort(*gps, stamp_, &writer_, logfmt::kGpsRead, logfmt::kGpsWrite));
+  imu_.reset(new (std::nothrow) replay::RecordingSerialPort(*imu, stamp_, &writer_, logfmt::kImuRead, logfmt::kImuWrite));
+  can_.reset(new (std::nothrow) replay::RecordingCanBus(*can, stamp_, &writer_));
+  // Without memory for a decorator that device goes unrecorded; the run does not depend on it.
+  if (gps_) *gps = gps_.get();
+  if (imu_) *imu = imu_.get();
+  if (can_) *can = can_.get();
+}
+
+Status DeviceRecorder::close(Error* err) {
+  if (!writer_.ready()) return Status::kOk;
+  return file_.close(err);
 }
 
 Status RunRecorder::close(Error* err) {

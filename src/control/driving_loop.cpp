@@ -86,7 +86,8 @@ Status DrivingLoop::init(const DrivingLoopParams& p, const LoopDevices& d, const
     if ((s = job_pool_.alloc_raw(sizeof(float) * kMaxLatencySamples, &raw, err)) != Status::kOk) return s;
     sort_scratch_ = static_cast<float*>(raw);
     reports_.init(&report_slots_[0], &report_slots_[1], &report_slots_[2]);
-    if ((s = start_worker(err)) != Status::kOk) return s;
+    inline_worker_ = d.schedule != nullptr && d.schedule->replays();
+    if (!inline_worker_ && (s = start_worker(err)) != Status::kOk) return s;
   }
   gate_->start(d.clock->now_us());
   ready_ = true;
@@ -126,28 +127,53 @@ void DrivingLoop::worker_loop() {
     while (sem_wait(&wake_) != 0 && errno == EINTR) {
     }
     if (worker_stop_.load(std::memory_order_acquire)) break;
-    const LongRangeJob& j = job_;
-    long_range_.set_cpu_clock(j.cpu_ms);
-    if (j.reset) long_range_.reset(j.reset_pose);
-    PublishedField& out = field_.back();
-    LongRangeReport& rep = reports_.back();
-    rep = LongRangeReport();
-    Error lerr;
-    rep.status = long_range_.process(j.head, j.left, j.right, j.pose_local, j.goal_x_m, j.goal_y_m, j.now_us,
-                                     &out.result, &rep.stats, &lerr);
-    rep.ground = long_range_.ground();
-    rep.handed_us = j.now_us;
-    rep.epoch = j.epoch;
-    if (rep.status == Status::kOk) {
-      out.epoch = j.epoch;
-      field_.publish();
-      rep.field = true;
-    } else {
-      // No path (or a bad frame): the short range keeps the last field, or the straight line.
-      LAGR_LOG_DEBUG("driving loop: long range: %s", lerr.message);
-    }
+    run_job(true);
+  }
+}
+
+void DrivingLoop::run_job(bool publish) {
+  const LongRangeJob& j = job_;
+  long_range_.set_cpu_clock(j.cpu_ms);
+  if (j.reset) long_range_.reset(j.reset_pose);
+  PublishedField& out = field_.back();
+  LongRangeReport& rep = reports_.back();
+  rep = LongRangeReport();
+  Error lerr;
+  rep.status = long_range_.process(j.head, j.left, j.right, j.pose_local, j.goal_x_m, j.goal_y_m, j.now_us,
+                                   &out.result, &rep.stats, &lerr);
+  rep.ground = long_range_.ground();
+  rep.handed_us = j.now_us;
+  rep.epoch = j.epoch;
+  rep.frame = j.frame;
+  if (dev_.schedule != nullptr) rep.digest = dev_.schedule->frame_digest(long_range_);
+  if (rep.status == Status::kOk) {
+    out.epoch = j.epoch;
+    out.frame = j.frame;
+    if (publish) field_.publish();
+    rep.field = true;
+  } else {
+    // No path (or a bad frame): the short range keeps the last field, or the straight line.
+    LAGR_LOG_DEBUG("driving loop: long range: %s", lerr.message);
+  }
+  if (publish) {
     reports_.publish();
-    worker_busy_.store(false, std::memory_order_release);
+  } else {
+    held_frame_ = j.frame;
+    field_held_ = rep.field;
+    report_held_ = true;
+  }
+  worker_busy_.store(false, std::memory_order_release);
+}
+
+// Inline: the held field and report go out in the worker's order (field first).
+void DrivingLoop::publish_held(bool field, bool report) {
+  if ((field || report) && field_held_) {
+    field_.publish();
+    field_held_ = false;
+  }
+  if (report && report_held_) {
+    reports_.publish();
+    report_held_ = false;
   }
 }
 
@@ -162,10 +188,20 @@ void DrivingLoop::stop() {
 }
 
 // The newest of what the worker published: the ground plane always, the field when it is of the
-// current epoch (frames handed before a carry solved a map that has since been cleared).
+// current epoch (frames handed before a carry solved a map that has since been cleared). The
+// report is taken first and the field only with it (the worker publishes the field before the
+// report), so a frame's field and ground are adopted in the same cycle: one event to record.
 void DrivingLoop::take_worker_results(uint64_t now_us, CycleReport* r) {
-  if (field_.acquire() && field_.front().epoch == epoch_) have_field_ = true;
+  if (inline_worker_) {
+    // What the worker had published when the live cycle took it: the held frame's field and
+    // report only if the recorded adoption names them.
+    uint64_t report_frame = 0, field_frame = 0;
+    if (!dev_.schedule->recorded_adopted(now_us, &report_frame, &field_frame)) return;
+    publish_held(field_frame == held_frame_, report_frame == held_frame_);
+  }
   if (!reports_.acquire()) return;
+  const bool new_field = field_.acquire();
+  if (new_field && field_.front().epoch == epoch_) have_field_ = true;
   const LongRangeReport& rep = reports_.front();
   ground_ = rep.ground;
   ++results_;
@@ -178,18 +214,22 @@ void DrivingLoop::take_worker_results(uint64_t now_us, CycleReport* r) {
     r->long_range_published = true;
     r->long_range = rep.stats;
   }
+  if (dev_.schedule != nullptr)
+    dev_.schedule->adopted(*this, rep.frame, new_field ? field_.front().frame : 0, rep.digest, now_us);
 }
 
 // The governor: a due frame goes to the worker only if it is idle; otherwise it is skipped and
 // counted, and the first pair after the worker goes idle is handed over instead.
 void DrivingLoop::hand_to_worker(int head, const platform::StereoFrame& frame, uint64_t now_us, CycleReport* r) {
-  if (!worker_started_) return;  // stopped: the short range carries on alone
+  if (!worker_started_ && !inline_worker_) return;  // stopped: the short range carries on alone
   const bool due = now_us >= next_long_range_us_;
   if (!due && !long_range_owed_) return;
   if (due) {
     while (next_long_range_us_ <= now_us) next_long_range_us_ += long_range_period_us_;
   }
-  if (worker_busy_.load(std::memory_order_acquire)) {
+  // Replay: busy unless the recorded run handed a frame now.
+  const bool busy = inline_worker_ ? !dev_.schedule->recorded_handed(now_us) : worker_busy_.load(std::memory_order_acquire);
+  if (busy) {
     if (due) {
       ++skipped_busy_;
       r->long_range_skipped = true;
@@ -216,10 +256,18 @@ void DrivingLoop::hand_to_worker(int head, const platform::StereoFrame& frame, u
   job_.reset_pose = reset_pose_;
   job_.cpu_ms = cpu_ms_;
   reset_pending_ = false;
-  worker_busy_.store(true, std::memory_order_relaxed);
-  sem_post(&wake_);  // releases the job to the worker; never blocks
-  ++long_range_frames_;
+  job_.frame = ++long_range_frames_;
   r->long_range_ran = true;
+  worker_busy_.store(true, std::memory_order_relaxed);
+  if (dev_.schedule != nullptr) dev_.schedule->handed(job_.frame, now_us);
+  if (inline_worker_) {
+    // Replay: the worker was idle, so it had published the last frame's results; this one runs
+    // at once on the same copy and is held until the recorded adoption.
+    publish_held(true, true);
+    run_job(false);
+  } else {
+    sem_post(&wake_);  // releases the job to the worker; never blocks
+  }
 }
 
 LongRangeRunStats DrivingLoop::long_range_stats() {

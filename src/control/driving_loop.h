@@ -31,6 +31,16 @@
 // worker runs at nice +long_range_nice (setpriority on its thread id). Off (simulation, replay):
 // lockstep as above, bit for bit deterministic.
 //
+// The threaded schedule (LoopDevices::schedule, for the log): which cycles handed a frame to the
+// worker and which adopted a result depends on thread timing, so a recorder is told of both,
+// inside step() at the point they happen: handed() right after the handoff, adopted() when a
+// cycle takes a frame's report (and its field, the two together) before anything of that cycle
+// uses them. By then the worker may be on the next frame, so the map is not read at adoption:
+// the worker takes the schedule's frame_digest() of its own stage as each frame ends and the
+// report carries it. A schedule that replays() runs no thread: a handed frame runs inline, at once, on the same
+// copy of its inputs, and its result is adopted at the cycle the schedule says, so the short
+// range sees what it saw live.
+//
 // Time is the platform's (clock->now_us()); nothing here reads another clock (cpu_ms, when set,
 // only times the stages for the run's figures). Memory: init() allocates everything (threaded:
 // the worker's slots too); step() never touches the heap. Thread: step() and everything else
@@ -102,6 +112,40 @@ struct LongRangeRunStats {
   bool nice_applied = false;    // setpriority succeeded
 };
 
+class DrivingLoop;
+
+// Threaded mode's schedule at the loop's seam (see the header): the log's recorder and replay.
+// Called on the loop's thread inside step(), except frame_digest().
+class LongRangeSchedule {
+ public:
+  virtual ~LongRangeSchedule() = default;
+  // Frame `frame` (1, 2, ...: long_range_frames() after the handoff) went to the worker at t_us.
+  virtual void handed(uint64_t frame, uint64_t t_us) = 0;
+  // At the end of every long-range frame, on the thread that ran it (the worker's, live): a
+  // digest of the stage after that frame (the log's map hash). It must only read the stage.
+  virtual uint64_t frame_digest(const LongRangeStage& stage) = 0;
+  // A cycle took the report of frame report_frame (and the field of field_frame, 0: no new
+  // field) at t_us, with that frame's digest; loop.goal_field() is already the new one.
+  virtual void adopted(const DrivingLoop& loop, uint64_t report_frame, uint64_t field_frame, uint64_t digest,
+                       uint64_t t_us) = 0;
+  // Replay: no worker thread; the two questions below decide instead of the worker's timing.
+  virtual bool replays() const { return false; }
+  // Replay: is the recorded run's next event "a frame handed" here? Asked only when a frame is
+  // due or owed; handed() follows when it is.
+  virtual bool recorded_handed(uint64_t t_us) {
+    (void)t_us;
+    return false;
+  }
+  // Replay: is the recorded run's next event "a report adopted" here, and of which frames?
+  // Asked every cycle; adopted() follows when it is.
+  virtual bool recorded_adopted(uint64_t t_us, uint64_t* report_frame, uint64_t* field_frame) {
+    (void)t_us;
+    (void)report_frame;
+    (void)field_frame;
+    return false;
+  }
+};
+
 struct LoopDevices {
   platform::Clock* clock = nullptr;
   platform::StereoCamera* heads[kMaxLoopHeads] = {};
@@ -109,6 +153,7 @@ struct LoopDevices {
   int head_count = 0;
   VehicleIo* io = nullptr;
   CommandGate* gate = nullptr;  // null: the loop's own BasicSafetyGate
+  LongRangeSchedule* schedule = nullptr;  // threaded mode only; null: none told
 };
 
 // What one cycle did, for the run's log, pictures and tests.
@@ -189,6 +234,7 @@ class DrivingLoop {
   struct PublishedField {
     plan::CostToGoalResult result;
     uint32_t epoch = 0;
+    uint64_t frame = 0;  // threaded: the frame it was solved on
   };
   // Threaded: the worker's input slot (the loop writes it only while the worker is idle).
   struct LongRangeJob {
@@ -201,6 +247,7 @@ class DrivingLoop {
     bool reset = false;  // reset the map around reset_pose first (the robot was carried)
     msg::Pose2D reset_pose;
     CpuMsFn cpu_ms = nullptr;
+    uint64_t frame = 0;  // long_range_frames_ after the handoff
   };
   // Threaded: what every worker frame publishes besides the field.
   struct LongRangeReport {
@@ -209,6 +256,8 @@ class DrivingLoop {
     Status status = Status::kOk;
     uint64_t handed_us = 0;
     uint32_t epoch = 0;
+    uint64_t frame = 0;
+    uint64_t digest = 0;  // the schedule's frame_digest (0 without a schedule)
     bool field = false;  // a cost-to-goal was published with it
   };
 
@@ -216,6 +265,10 @@ class DrivingLoop {
   Status start_worker(Error* err);
   static void* worker_main(void* self);
   void worker_loop();
+  // The worker's frame: in the worker, or inline when the schedule replays (publish false: the
+  // field and report are held, published when the recorded schedule says they were).
+  void run_job(bool publish);
+  void publish_held(bool field, bool report);
   void take_worker_results(uint64_t now_us, CycleReport* r);
   void hand_to_worker(int head, const platform::StereoFrame& frame, uint64_t now_us, CycleReport* r);
   void update_goal(CycleReport* r);
@@ -268,6 +321,9 @@ class DrivingLoop {
   sem_t wake_{};
   bool sem_ready_ = false;
   bool worker_started_ = false;
+  bool inline_worker_ = false;       // a replaying schedule: no thread, frames run in step()
+  uint64_t held_frame_ = 0;          // inline: the last frame run, whose publishes may be held
+  bool field_held_ = false, report_held_ = false;  // inline: not yet published (as live, not yet)
   std::atomic<bool> worker_busy_{false};  // loop sets (with the job), worker clears (after publishing)
   std::atomic<bool> worker_stop_{false};
   std::atomic<int> worker_nice_{0};

@@ -80,6 +80,24 @@ bool decode_map_hash(const uint8_t* payload, size_t bytes, MapHashRecord* out) {
   return true;
 }
 
+void encode_schedule(const ScheduleRecord& r, ByteSink* out) {
+  out->u8(static_cast<uint8_t>(r.event));
+  out->u64(r.frame);
+  out->u64(r.field_frame);
+}
+
+bool decode_schedule(const uint8_t* payload, size_t bytes, ScheduleRecord* out) {
+  ByteSource in(payload, bytes);
+  ScheduleRecord r;
+  const uint8_t e = in.u8();
+  r.frame = in.u64();
+  r.field_frame = in.u64();
+  if (!in.ok() || in.remaining() != 0 || (e != 1 && e != 2)) return false;
+  r.event = static_cast<ScheduleEvent>(e);
+  *out = r;
+  return true;
+}
+
 void encode_serial(Status status, const uint8_t* data, size_t bytes, ByteSink* out) {
   out->u8(static_cast<uint8_t>(status));
   out->bytes(data, bytes);

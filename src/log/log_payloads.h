@@ -46,6 +46,16 @@ struct MapHashRecord {
 void encode_map_hash(const MapHashRecord& r, ByteSink* out);
 bool decode_map_hash(const uint8_t* payload, size_t bytes, MapHashRecord* out);
 
+// kLongRangeSchedule: the threaded loop's handoffs and adoptions (control/driving_loop.h).
+enum class ScheduleEvent : uint8_t { kHanded = 1, kAdopted = 2 };
+struct ScheduleRecord {
+  ScheduleEvent event = ScheduleEvent::kHanded;
+  uint64_t frame = 0;        // handed: the frame; adopted: the frame whose report was taken
+  uint64_t field_frame = 0;  // adopted: the frame whose cost-to-goal came with it (0: none new)
+};
+void encode_schedule(const ScheduleRecord& r, ByteSink* out);
+bool decode_schedule(const uint8_t* payload, size_t bytes, ScheduleRecord* out);
+
 // kGpsRead / kImuRead / kGpsWrite / kImuWrite: one call and its bytes (read: the bytes got).
 void encode_serial(Status status, const uint8_t* data, size_t bytes, ByteSink* out);
 bool decode_serial(const uint8_t* payload, size_t bytes, Status* status, const uint8_t** data, size_t* data_bytes);

@@ -22,12 +22,13 @@ const char kFileHeaderText[] =
     "stream 9 gps_write output status:u8 bytes\n"
     "stream 10 imu_write output status:u8 bytes\n"
     "stream 11 can_receive status:u8 id:u32 flags:u8 dlc:u8 data:8 t_us:u64\n"
-    "stream 12 can_send output status:u8 id:u32 flags:u8 dlc:u8 data:8 t_us:u64\n";
+    "stream 12 can_send output status:u8 id:u32 flags:u8 dlc:u8 data:8 t_us:u64\n"
+    "stream 13 long_range_schedule event:u8(1=handed,2=adopted) frame:u64 field_frame:u64\n";
 
 const char* stream_name(uint16_t stream) {
   static const char* const kNames[kStreamCount] = {"file_header", "config",   "clock",     "camera",    "vehicle_in",
                                                    "wheel_command", "map_hash", "gps_read", "imu_read", "gps_write",
-                                                   "imu_write", "can_receive", "can_send"};
+                                                   "imu_write", "can_receive", "can_send", "long_range_schedule"};
   return stream < kStreamCount ? kNames[stream] : "?";
 }
 

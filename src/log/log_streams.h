@@ -23,7 +23,8 @@ enum Stream : uint16_t {
   kImuWrite = 10,   // output
   kCanReceive = 11,  // input: one CanBus::receive(): status and the frame
   kCanSend = 12,    // output: one CanBus::send(): status and the frame
-  kStreamCount = 13,
+  kLongRangeSchedule = 13,  // input: threaded loop: a frame handed to the long-range worker, or a result adopted
+  kStreamCount = 14,
 };
 
 const char* stream_name(uint16_t stream);  // "?" for an unknown stream

@@ -5,7 +5,10 @@
 #   tools/hil/run_hil.sh [--course NAME] [--time-limit-s S] [--goal-along-m M] [--seed N]
 #                        [--camera-fps F] [--kill-cameras-at-s T] [--kill-can-at-s T]
 #                        [--long-range on|off] [--long-range-hz HZ] [--lagr PATH] [--run-dir DIR] [--keep] [--out DIR]
+#                        [--log DIR]
 #
+# --log DIR: the controller records the run (`lagr run --platform linux --log DIR`) for
+# `lagr replay DIR` and `lagr log info DIR`; DIR is kept whatever --keep says.
 # Writes the controller's configuration into the run folder (device paths there, the course's
 # origin and goal from `lagr hil-sim --print-mission`), starts the simulator, waits for its
 # `hil-sim: ready`, starts the controller, waits for both, prints the controller's `result:` line
@@ -14,7 +17,7 @@
 set -u -o pipefail
 
 course=wooded-path limit=300 goal_along=0 seed=1 fps=2 kill_cam=0 kill_can=0 long_range=on lr_hz=2
-lagr=build/lagr run_dir="" keep=0 out=""
+lagr=build/lagr run_dir="" keep=0 out="" log_dir=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --course) course=$2; shift 2 ;;
@@ -30,6 +33,7 @@ while [ $# -gt 0 ]; do
     --run-dir) run_dir=$2; shift 2 ;;
     --keep) keep=1; shift ;;
     --out) out=$2; shift 2 ;;
+    --log) log_dir=$2; shift 2 ;;
     *) echo "run_hil.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -90,8 +94,10 @@ if ! grep -q '^hil-sim: ready' "$run_dir/sim.log"; then
 fi
 
 label=$(basename "$course" .course)
-"$lagr" run --platform linux --config "$conf" --course "$label" --long-range "$long_range" --long-range-hz "$lr_hz" \
-    --seed "$seed" --max-time-s "$limit" > "$run_dir/run.log" 2>&1 &
+run_args=(--platform linux --config "$conf" --course "$label" --long-range "$long_range" --long-range-hz "$lr_hz"
+          --seed "$seed" --max-time-s "$limit")
+[ -n "$log_dir" ] && run_args+=(--log "$log_dir")
+"$lagr" run "${run_args[@]}" > "$run_dir/run.log" 2>&1 &
 run_pid=$!
 wait "$run_pid"; run_rc=$?; run_pid=""
 # The simulator ends when the controller leaves its CAN bus (or at its own limit after a fault).
@@ -99,7 +105,7 @@ for _ in $(seq 1 150); do kill -0 "$sim_pid" 2>/dev/null || break; sleep 0.1; do
 kill "$sim_pid" 2>/dev/null
 wait "$sim_pid" 2>/dev/null; sim_pid=""
 
-grep -E '^(lagr: (error|warn)|run:|latency:|vehicle:|memory:)' "$run_dir/run.log" | head -40
+grep -E '^(lagr: (error|warn)|run:|latency:|vehicle:|memory:|log:)' "$run_dir/run.log" | head -40
 grep -E '^long_range:' "$run_dir/run.log"
 grep -E '^hil-sim: (links|fault|result)' "$run_dir/sim.log"
 grep -E '^result:' "$run_dir/run.log" || { echo "run_hil.sh: the controller printed no result line:" >&2; tail -20 "$run_dir/run.log" >&2; }
