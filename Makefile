@@ -161,10 +161,11 @@ test-cross:
 sanitize:
 	@$(MAKE) --no-print-directory MODE=sanitize test
 
-# The threaded pieces: the driving loop's long-range worker, the Linux vehicle io's device
-# thread, the HIL simulator's render worker. TSan reports make a binary exit non-zero (a failure).
-TSAN_FILTER := DrivingLoopThreaded*:LinuxVehicleIo*:RenderWorker*
-TSAN_BINS := $(OUT)/test/control_test $(OUT)/test/app_test $(OUT)/test/platform_test
+# The threaded pieces: the driving loop's long-range worker (also recorded, its schedule and the
+# worker's map digest), the Linux vehicle io's device thread, the HIL simulator's render worker.
+# TSan reports make a binary exit non-zero (a failure).
+TSAN_FILTER := DrivingLoopThreaded*:LinuxVehicleIo*:RenderWorker*:ThreadedReplay*
+TSAN_BINS := $(OUT)/test/control_test $(OUT)/test/app_test $(OUT)/test/platform_test $(OUT)/test/log_test
 TSAN_OPTS := halt_on_error=0 second_deadlock_stack=1 history_size=4
 
 ## tsan: build the threaded pieces' tests under ThreadSanitizer (build/tsan) and run them; same summary line

@@ -57,6 +57,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     decode_wheel_command(p, n, &st, &wc);
     MapHashRecord mh;
     decode_map_hash(p, n, &mh);
+    ScheduleRecord sr;
+    if (decode_schedule(p, n, &sr))
+      LAGR_FUZZ_CHECK(sr.event == ScheduleEvent::kHanded || sr.event == ScheduleEvent::kAdopted);
     platform::CanFrame cf;
     if (decode_can(p, n, &st, &cf)) LAGR_FUZZ_CHECK(cf.dlc <= 8, "dlc %u", cf.dlc);
     const uint8_t* bytes = nullptr;

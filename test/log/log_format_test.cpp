@@ -305,6 +305,23 @@ TEST(LogPayloads, RoundTripAndRefuseWrongLengths) {
   EXPECT_EQ(std::memcmp(cf2.data, cf.data, 8), 0);
   buf[6] = 9;  // dlc 9
   EXPECT_FALSE(decode_can(buf, s4.size(), &st, &cf2));
+  // The threaded loop's schedule: round trip; short, long and unknown events refused.
+  ScheduleRecord sr;
+  sr.event = ScheduleEvent::kAdopted;
+  sr.frame = 0x0102030405060708ULL;
+  sr.field_frame = 7;
+  ByteSink s5(buf, sizeof buf);
+  encode_schedule(sr, &s5);
+  ASSERT_EQ(s5.size(), 17u);
+  ScheduleRecord sr2;
+  ASSERT_TRUE(decode_schedule(buf, s5.size(), &sr2));
+  EXPECT_EQ(sr2.event, ScheduleEvent::kAdopted);
+  EXPECT_EQ(sr2.frame, sr.frame);
+  EXPECT_EQ(sr2.field_frame, 7u);
+  EXPECT_FALSE(decode_schedule(buf, s5.size() - 1, &sr2));
+  EXPECT_FALSE(decode_schedule(buf, s5.size() + 1, &sr2));
+  buf[0] = 3;
+  EXPECT_FALSE(decode_schedule(buf, s5.size(), &sr2));
   // A sink that overflows says so and keeps nothing past its capacity.
   ByteSink tiny(buf, 3);
   tiny.u32(1);
