@@ -23,6 +23,17 @@ namespace lagr::fuzz {
 
 using namespace lagr::io;
 
+// The harness's own sweeps over every sample are kept out of SanitizerCoverage: instrumented,
+// each sample's comparison and loop step called back into libFuzzer (__sanitizer_cov_trace_*),
+// and for the large images the corpus drifts to (a JPEG of a few kB may code 16 Mpx) that was
+// most of the target's time. They are checks, not code under test: coverage there guides
+// nothing. ASan still checks every access.
+#if defined(__clang__)
+#define LAGR_FUZZ_NO_COVERAGE __attribute__((no_sanitize("coverage")))
+#else
+#define LAGR_FUZZ_NO_COVERAGE
+#endif
+
 constexpr size_t kPoolBytes = size_t{96} << 20;
 constexpr int kRoundTripMaxPixels = 64 * 64;
 
@@ -61,12 +72,27 @@ inline void check_image_error(const Error& err, Status s, const char* path, cons
 }
 
 template <typename T>
-bool same_samples(ImageView<const T> a, ImageView<const T> b) {
+LAGR_FUZZ_NO_COVERAGE bool same_samples(ImageView<const T> a, ImageView<const T> b) {
   if (a.width != b.width || a.height != b.height || a.channels != b.channels) return false;
   for (int y = 0; y < a.height; ++y) {
     if (memcmp(a.row(y), b.row(y), a.row_samples() * sizeof(T)) != 0) return false;
   }
   return true;
+}
+
+// The first row of img holding a sample above top, or -1; *value is that sample.
+LAGR_FUZZ_NO_COVERAGE inline int first_row_above(ImageView<const uint16_t> img, int top, unsigned* value) {
+  const size_t n = static_cast<size_t>(img.width) * static_cast<size_t>(img.channels);
+  for (int y = 0; y < img.height; ++y) {
+    const uint16_t* row = img.data + static_cast<ptrdiff_t>(y) * img.stride;  // not row(): instrumented
+    unsigned m = 0;
+    for (size_t i = 0; i < n; ++i) m = row[i] > m ? row[i] : m;
+    if (m > static_cast<unsigned>(top)) {
+      *value = m;
+      return y;
+    }
+  }
+  return -1;
 }
 
 // Writes img with our writers and reads it back.
@@ -149,11 +175,9 @@ inline int fuzz_image_file(const uint8_t* data, size_t size, const uint8_t* magi
       LAGR_FUZZ_CHECK(ps == Status::kOk && img.width == info.width && img.height == info.height);
       if (info.bit_depth == 8 || info.maxval < 65535) {
         const int top = info.bit_depth == 8 ? 255 : info.maxval;
-        for (int y = 0; y < img.height; ++y) {
-          for (size_t i = 0; i < img.row_samples(); ++i) {
-            LAGR_FUZZ_CHECK(img.row(y)[i] <= top, "sample %u over %d at row %d", img.row(y)[i], top, y);
-          }
-        }
+        unsigned over = 0;
+        const int y = first_row_above(img, top, &over);
+        LAGR_FUZZ_CHECK(y < 0, "sample %u over %d at row %d", over, top, y);
       }
     } else {
       LAGR_FUZZ_CHECK(img.empty(), "a failed read returned an image");

@@ -10,6 +10,7 @@
 # and from real logs and images in ../shared/data (or $LAGR_DATA_DIR), copied into build/, never
 # into the repo; a data folder that is absent is skipped, saying so. Crashing inputs land in
 # OUT_DIR/artifacts/<target>/; each becomes a regression test in test/<area>/ once fixed.
+# A slow target gets SECONDS times its time_factor_of (below).
 # Exit status: 0 when no target crashed or reported, 1 otherwise.
 set -uo pipefail
 out=$1 seconds=$2 runs=$3
@@ -28,6 +29,17 @@ max_len_of() {
     nmea | candump) echo 1024 ;;
     can) echo 1400 ;;
     *) echo 512 ;;
+  esac
+}
+
+# Time per target: SECONDS, times this factor for the targets that run slowly by nature (each
+# jpeg_file input goes through the file system four times and the corpus drifts toward large
+# valid images, tens of ms each under ASan: ~1-2.4k exec/s against 10k+ for the others), so that
+# RUNS executions fit in the time a run gives the others.
+time_factor_of() {
+  case $1 in
+    jpeg_file) echo 5 ;;
+    *) echo 1 ;;
   esac
 }
 
@@ -101,9 +113,10 @@ for t in "$@"; do
   mkdir -p "$art"
   before=$(find "$art" -type f | wc -l)
   corpus_before=$(find "$out/corpus/$t" -type f ! -name .seeded | wc -l)
-  limit=(-max_total_time="$seconds")
+  t_seconds=$((seconds * $(time_factor_of "$t")))
+  limit=(-max_total_time="$t_seconds")
   [ "$runs" -gt 0 ] && limit+=(-runs="$runs")
-  echo "== fuzz $t (${seconds}s$([ "$runs" -gt 0 ] && echo " or $runs runs"), corpus $corpus_before inputs)"
+  echo "== fuzz $t (${t_seconds}s$([ "$runs" -gt 0 ] && echo " or $runs runs"), corpus $corpus_before inputs)"
   start=$(date +%s)
   # -rss_limit_mb: a leak or a runaway allocation is a finding, not a machine brought down.
   nice -n 19 "$bin" "${limit[@]}" -max_len="$(max_len_of "$t")" -timeout=10 -rss_limit_mb=2048 \
