@@ -162,9 +162,9 @@ sanitize:
 	@$(MAKE) --no-print-directory MODE=sanitize test
 
 # The threaded pieces: the driving loop's long-range worker (also recorded, its schedule and the
-# worker's map digest), the Linux vehicle io's device thread, the HIL simulator's render worker.
-# TSan reports make a binary exit non-zero (a failure).
-TSAN_FILTER := DrivingLoopThreaded*:LinuxVehicleIo*:RenderWorker*:ThreadedReplay*
+# worker's map digest), the Linux vehicle io's device thread, the HIL simulator's render worker,
+# the renderer's eye thread. TSan reports make a binary exit non-zero (a failure).
+TSAN_FILTER := DrivingLoopThreaded*:LinuxVehicleIo*:RenderWorker*:ThreadedReplay*:StereoRenderer.ParallelEyes*
 TSAN_BINS := $(OUT)/test/control_test $(OUT)/test/app_test $(OUT)/test/platform_test $(OUT)/test/log_test
 TSAN_OPTS := halt_on_error=0 second_deadlock_stack=1 history_size=4
 
