@@ -184,7 +184,10 @@ TEST(DrivingLoopThreaded, ASlowLongRangeNeverDelaysTheShortRange) {
   EXPECT_EQ(rig.io->sent, static_cast<uint64_t>(kCycles));
   EXPECT_GE(handed, 2);
   EXPECT_EQ(st.frames_run, static_cast<uint64_t>(handed));
-  EXPECT_EQ(rig.slow.calls.load(), handed);  // every frame handed ran, and nothing else did
+  // Every frame handed ran, and nothing else did; stop() drops one handed but not yet begun (the
+  // last cycle's, when the worker had not woken before the stop).
+  EXPECT_LE(rig.slow.calls.load(), handed);
+  EXPECT_GE(rig.slow.calls.load(), handed - 1);
   EXPECT_GT(skipped, 0);
   EXPECT_EQ(st.skipped_busy, static_cast<uint64_t>(skipped));
   // A frame holds the worker kHoldUs of platform time: the frames due at each 100 ms of it, up to
