@@ -282,25 +282,37 @@ bool parse_run_log_settings(const char* quality, const char* sync, RunLogSetting
   return true;
 }
 
-Status RunRecorder::open(const char* dir, const RunConfigText& config, const RunLogSettings& settings,
-                         control::LoopDevices* dev, Error* err) {
-  if (writer_.ready()) return fail(err, Status::kInvalidArgument, "run log: open called twice");
-  if (!config.ok()) return fail(err, Status::kInvalidArgument, "run log: the config is over %zu bytes",
+Status RunLogFile::open(const char* dir, const char* name, const RunConfigText& config,
+                        const logfmt::LogWriterParams& wp, const char* what, Error* err) {
+  if (writer_.ready()) return fail(err, Status::kInvalidArgument, "%s: open called twice", what);
+  if (!config.ok()) return fail(err, Status::kInvalidArgument, "%s: the config is over %zu bytes", what,
                                 RunConfigText::kCapacity);
   Status s = sim::make_dirs(dir, err);
   if (s != Status::kOk) return s;
-  snprintf(path_, sizeof path_, "%s/%s", dir, kLogFileName);
+  snprintf(path_, sizeof path_, "%s/%s", dir, name);
   if ((s = file_.create(path_, err)) != Status::kOk) return s;
+  if ((s = writer_.init(&file_, wp, err)) != Status::kOk) return s;
+  return writer_.append(logfmt::kConfig, 0, config.text(), config.bytes(), err);
+}
+
+Status RunLogFile::close(Error* err) {
+  if (!writer_.ready()) return Status::kOk;
+  return file_.close(err);
+}
+
+Status RunRecorder::open(const char* dir, const RunConfigText& config, const RunLogSettings& settings,
+                         control::LoopDevices* dev, Error* err) {
   logfmt::LogWriterParams wp;
   wp.sync = settings.sync;
-  if ((s = writer_.init(&file_, wp, err)) != Status::kOk) return s;
-  if ((s = writer_.append(logfmt::kConfig, 0, config.text(), config.bytes(), err)) != Status::kOk) return s;
+  Status s = log_.open(dir, kLogFileName, config, wp, "run log", err);
+  if (s != Status::kOk) return s;
+  logfmt::LogWriter* const w = log_.writer();
   platform::Clock* inner_clock = dev->clock;
-  clock_.reset(new (std::nothrow) replay::RecordingClock(inner_clock, &writer_));
-  io_.reset(new (std::nothrow) RecordingVehicleIo(dev->io, &writer_));
+  clock_.reset(new (std::nothrow) replay::RecordingClock(inner_clock, w));
+  io_.reset(new (std::nothrow) RecordingVehicleIo(dev->io, w));
   if (!clock_ || !io_) return fail(err, Status::kOutOfMemory, "run log: no memory for the recorders");
   for (int i = 0; i < dev->head_count; ++i) {
-    heads_[i].reset(new (std::nothrow) replay::RecordingStereoCamera(dev->heads[i], i, inner_clock, &writer_));
+    heads_[i].reset(new (std::nothrow) replay::RecordingStereoCamera(dev->heads[i], i, inner_clock, w));
     if (!heads_[i]) return fail(err, Status::kOutOfMemory, "run log: no memory for the recorders");
     if ((s = heads_[i]->init(dev->calib[i].width_px, dev->calib[i].height_px, settings.jpeg_quality, err)) !=
         Status::kOk)
@@ -308,7 +320,7 @@ Status RunRecorder::open(const char* dir, const RunConfigText& config, const Run
   }
   dev->clock = clock_.get();
   dev->io = io_.get();
-  schedule_.reset(new (std::nothrow) RecordingLongRangeSchedule(&writer_));
+  schedule_.reset(new (std::nothrow) RecordingLongRangeSchedule(w));
   if (!schedule_) return fail(err, Status::kOutOfMemory, "run log: no memory for the recorders");
   dev->schedule = schedule_.get();  // told only in threaded mode
   for (int i = 0; i < dev->head_count; ++i) dev->heads[i] = heads_[i].get();
@@ -317,50 +329,38 @@ Status RunRecorder::open(const char* dir, const RunConfigText& config, const Run
 
 void RunRecorder::after_step(const control::DrivingLoop& loop, const control::CycleReport& r) {
   // Threaded: the map hash is the schedule's, per adopted frame (long_range_schedule_log.h).
-  if (!writer_.ready() || !r.long_range_ran || loop.params().threaded_long_range) return;
-  logfmt::ByteSink& sink = writer_.begin(logfmt::kMapHash, r.t_us);
+  if (!log_.is_open() || !r.long_range_ran || loop.params().threaded_long_range) return;
+  logfmt::LogWriter& writer = *log_.writer();
+  logfmt::ByteSink& sink = writer.begin(logfmt::kMapHash, r.t_us);
   logfmt::encode_map_hash(hash_long_range(loop), &sink);
   Error err;
-  if (writer_.commit(&err) != Status::kOk) replay::warn_log_failure(writer_, err);
+  if (writer.commit(&err) != Status::kOk) replay::warn_log_failure(writer, err);
 }
 
 Status DeviceRecorder::open(const char* dir, const RunConfigText& config, const RunLogSettings& settings,
                             platform::Clock* stamp, Error* err) {
-  if (writer_.ready()) return fail(err, Status::kInvalidArgument, "device log: open called twice");
-  if (!config.ok() || stamp == nullptr)
-    return fail(err, Status::kInvalidArgument, "device log: no clock, or the config is over %zu bytes",
-                RunConfigText::kCapacity);
-  Status s = sim::make_dirs(dir, err);
-  if (s != Status::kOk) return s;
-  snprintf(path_, sizeof path_, "%s/%s", dir, kDeviceLogFileName);
-  if ((s = file_.create(path_, err)) != Status::kOk) return s;
+  if (stamp == nullptr) return fail(err, Status::kInvalidArgument, "device log: no clock");
   logfmt::LogWriterParams wp;
   wp.sync = settings.sync;
   wp.max_payload_bytes = 64u << 10;  // a serial read or a CAN frame
-  if ((s = writer_.init(&file_, wp, err)) != Status::kOk) return s;
   stamp_ = stamp;
-  return writer_.append(logfmt::kConfig, 0, config.text(), config.bytes(), err);
+  return log_.open(dir, kDeviceLogFileName, config, wp, "device log", err);
 }
 
 void DeviceRecorder::wrap(platform::SerialPort** gps, platform::SerialPort** imu, platform::CanBus** can) {
-  if (!writer_.ready()) return;
-  gps_.reset(new (std::nothrow) replay::RecordingSerialPort(*gps, stamp_, &writer_, logfmt::kGpsRead, logfmt::kGpsWrite));
-  imu_.reset(new (std::nothrow) replay::RecordingSerialPort(*imu, stamp_, &writer_, logfmt::kImuRead, logfmt::kImuWrite));
-  can_.reset(new (std::nothrow) replay::RecordingCanBus(*can, stamp_, &writer_));
+  if (!log_.is_open()) return;
+  logfmt::LogWriter* const w = log_.writer();
+  gps_.reset(new (std::nothrow) replay::RecordingSerialPort(*gps, stamp_, w, logfmt::kGpsRead, logfmt::kGpsWrite));
+  imu_.reset(new (std::nothrow) replay::RecordingSerialPort(*imu, stamp_, w, logfmt::kImuRead, logfmt::kImuWrite));
+  can_.reset(new (std::nothrow) replay::RecordingCanBus(*can, stamp_, w));
   // Without memory for a decorator that device goes unrecorded; the run does not depend on it.
   if (gps_) *gps = gps_.get();
   if (imu_) *imu = imu_.get();
   if (can_) *can = can_.get();
 }
 
-Status DeviceRecorder::close(Error* err) {
-  if (!writer_.ready()) return Status::kOk;
-  return file_.close(err);
-}
+Status DeviceRecorder::close(Error* err) { return log_.close(err); }
 
-Status RunRecorder::close(Error* err) {
-  if (!writer_.ready()) return Status::kOk;
-  return file_.close(err);
-}
+Status RunRecorder::close(Error* err) { return log_.close(err); }
 
 }  // namespace lagr::app

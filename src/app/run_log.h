@@ -84,6 +84,32 @@ Status read_geometry_config(const char* text, size_t bytes, map::PolarGeometryPa
 bool parse_run_log_settings(const char* quality, const char* sync, RunLogSettings* out);
 
 
+// One log file in a run's log folder, created (never over an old one) with the run's config as
+// its first record: what RunRecorder and DeviceRecorder share.
+class RunLogFile {
+ public:
+  RunLogFile() = default;
+  RunLogFile(const RunLogFile&) = delete;
+  RunLogFile& operator=(const RunLogFile&) = delete;
+
+  // Creates dir (if needed) and dir/name. what names the log in messages.
+  // @retval kOk, kInvalidArgument, kIoError, kOutOfMemory
+  Status open(const char* dir, const char* name, const RunConfigText& config, const logfmt::LogWriterParams& wp,
+              const char* what, Error* err);
+  // Syncs and closes. @retval kOk, kIoError
+  Status close(Error* err);
+
+  bool is_open() const { return writer_.ready(); }
+  logfmt::LogWriter* writer() { return &writer_; }
+  const logfmt::LogWriterStats& stats() const { return writer_.stats(); }
+  const char* path() const { return path_; }
+
+ private:
+  char path_[1100] = {};
+  platform::linux_os::PosixAppendFile file_;
+  logfmt::LogWriter writer_;
+};
+
 class RunRecorder {
  public:
   RunRecorder() = default;
@@ -101,14 +127,12 @@ class RunRecorder {
   // Syncs and closes the log. @retval kOk, kIoError
   Status close(Error* err);
 
-  bool is_open() const { return writer_.ready(); }
-  const logfmt::LogWriterStats& stats() const { return writer_.stats(); }
-  const char* path() const { return path_; }
+  bool is_open() const { return log_.is_open(); }
+  const logfmt::LogWriterStats& stats() const { return log_.stats(); }
+  const char* path() const { return log_.path(); }
 
  private:
-  char path_[1100] = {};
-  platform::linux_os::PosixAppendFile file_;
-  logfmt::LogWriter writer_;
+  RunLogFile log_;
   std::unique_ptr<replay::RecordingClock> clock_;
   std::unique_ptr<replay::RecordingStereoCamera> heads_[control::kMaxLoopHeads];
   std::unique_ptr<RecordingVehicleIo> io_;
@@ -141,15 +165,13 @@ class DeviceRecorder {
   // After the device thread stopped: syncs and closes. @retval kOk, kIoError
   Status close(Error* err);
 
-  bool is_open() const { return writer_.ready(); }
-  const logfmt::LogWriterStats& stats() const { return writer_.stats(); }
-  const char* path() const { return path_; }
+  bool is_open() const { return log_.is_open(); }
+  const logfmt::LogWriterStats& stats() const { return log_.stats(); }
+  const char* path() const { return log_.path(); }
 
  private:
-  char path_[1100] = {};
+  RunLogFile log_;
   platform::Clock* stamp_ = nullptr;
-  platform::linux_os::PosixAppendFile file_;
-  logfmt::LogWriter writer_;
   std::unique_ptr<replay::RecordingSerialPort> gps_, imu_;
   std::unique_ptr<replay::RecordingCanBus> can_;
 };
