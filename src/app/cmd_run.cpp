@@ -264,10 +264,10 @@ int run_run(int argc, char** argv) {
     }
   }
   const double run_cpu_s = (thread_cpu_ms() - wall0) * 1e-3;
-  if (recorder.is_open()) {
+  if (recorder.file().is_open()) {
     if (recorder.close(&err) != Status::kOk) fprintf(stderr, "run: %s\n", err.message);
-    printf("log: %s: %llu records, %.1f MB\n", recorder.path(), static_cast<unsigned long long>(recorder.stats().records),
-           recorder.stats().bytes * 1e-6);
+    printf("log: %s: %llu records, %.1f MB\n", recorder.file().path(), static_cast<unsigned long long>(recorder.file().stats().records),
+           recorder.file().stats().bytes * 1e-6);
   }
   const sim::RunStats& st = robot.stats();
   const bool reached = st.reached_goal;

@@ -198,13 +198,13 @@ int run_on_linux(const Args& args) {
   }
   loop.stop();
   robot.shutdown();
-  if (recorder.is_open()) {
+  if (recorder.file().is_open()) {
     if (recorder.close(&err) != Status::kOk) fprintf(stderr, "run: %s\n", err.message);
     if (device_log.close(&err) != Status::kOk) fprintf(stderr, "run: %s\n", err.message);
-    printf("log: %s: %llu records, %.1f MB; %s: %llu records, %.1f MB\n", recorder.path(),
-           static_cast<unsigned long long>(recorder.stats().records), recorder.stats().bytes * 1e-6,
-           device_log.path(), static_cast<unsigned long long>(device_log.stats().records),
-           device_log.stats().bytes * 1e-6);
+    printf("log: %s: %llu records, %.1f MB; %s: %llu records, %.1f MB\n", recorder.file().path(),
+           static_cast<unsigned long long>(recorder.file().stats().records), recorder.file().stats().bytes * 1e-6,
+           device_log.file().path(), static_cast<unsigned long long>(device_log.file().stats().records),
+           device_log.file().stats().bytes * 1e-6);
   }
   const LinuxVehicleIoStats vs = robot.vehicle().stats();
   const bool reached = goal_time_us != 0;

@@ -127,9 +127,7 @@ class RunRecorder {
   // Syncs and closes the log. @retval kOk, kIoError
   Status close(Error* err);
 
-  bool is_open() const { return log_.is_open(); }
-  const logfmt::LogWriterStats& stats() const { return log_.stats(); }
-  const char* path() const { return log_.path(); }
+  const RunLogFile& file() const { return log_; }  // is it open, its path, its writer's counts
 
  private:
   RunLogFile log_;
@@ -165,9 +163,7 @@ class DeviceRecorder {
   // After the device thread stopped: syncs and closes. @retval kOk, kIoError
   Status close(Error* err);
 
-  bool is_open() const { return log_.is_open(); }
-  const logfmt::LogWriterStats& stats() const { return log_.stats(); }
-  const char* path() const { return log_.path(); }
+  const RunLogFile& file() const { return log_; }  // is it open, its path, its writer's counts
 
  private:
   RunLogFile log_;

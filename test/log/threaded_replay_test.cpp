@@ -160,7 +160,7 @@ void record_live(const std::string& name, Recorded* out) {
   out->skipped_busy = st.skipped_busy;
   out->results = st.results;
   ASSERT_EQ(rec->close(&err), Status::kOk) << err.message;
-  out->log_path = rec->path();
+  out->log_path = rec->file().path();
 }
 
 struct Replayed {
