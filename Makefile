@@ -179,10 +179,10 @@ tsan-run: $(TSAN_BINS)
 bench: $(OUT)/tools/bench
 	@$(OUT)/tools/bench
 
-## run: drive the default course's first 60 s in simulation (RUN_ARGS=... to add, e.g. --max-time-s 300); pictures and summary land in ./out
+## run: drive the default course in simulation (lagr run's defaults: wooded-path, long range on, 300 s at most; RUN_ARGS=... to add); pictures and summary land in ./out
 RUN_ARGS ?=
 run: $(OUT)/lagr
-	@$(OUT)/lagr run --max-time-s 60 --out out $(RUN_ARGS) || \
+	@$(OUT)/lagr run --out out $(RUN_ARGS) || \
 	  echo "make run: lagr run exited with status $$? (1: the goal was not reached in the time given; see the result line)"
 
 ## hil: hardware in the loop: lagr hil-sim and lagr run --platform linux as two processes (HIL_ARGS=...)
