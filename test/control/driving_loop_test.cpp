@@ -12,11 +12,11 @@
 
 #include "app/sim_vehicle_io.h"
 #include "control/supervisor_gate.h"
-#include "map/polar_geometry.h"
 #include <cstring>
 #include "platform/sim/sim_platform.h"
 #include "test/support/alloc_counter.h"
 #include "test/support/lane_course.h"
+#include "test/support/sim_mission.h"
 #include "test/support/test_util.h"
 
 namespace lagr::control {
@@ -84,16 +84,7 @@ struct Rig {
     dev.gate = &gate;
     DrivingLoopParams p;
     p.long_range = long_range;
-    const sim::Course& c = sp->world().course();
-    p.ekf.has_origin = true;
-    p.ekf.origin_lat_deg = c.origin_lat_deg;
-    p.ekf.origin_lon_deg = c.origin_lon_deg;
-    p.ekf.origin_alt_m = c.origin_alt_m;
-    double lat, lon;
-    sp->robot().local_frame().to_geodetic(c.goal_x_m, c.goal_y_m, &lat, &lon);
-    map::PolarGeometry g;
-    if ((s = map::make_polar_geometry(map::PolarGeometryParams(), &g, err)) != Status::kOk) return s;
-    return loop->init(p, dev, g, lat, lon, nullptr, err);
+    return testing::init_loop_on_course(sp.get(), p, dev, nullptr, loop.get(), err);
   }
 };
 

@@ -22,6 +22,7 @@
 #include "platform/sim/sim_platform.h"
 #include "test/support/alloc_counter.h"
 #include "test/support/lane_course.h"
+#include "test/support/sim_mission.h"
 #include "test/support/test_util.h"
 
 namespace lagr::control {
@@ -122,16 +123,7 @@ struct Rig {
     p.long_range = true;
     p.threaded_long_range = true;
     p.long_range_hz = long_range_hz;
-    const sim::Course& c = sp->world().course();
-    p.ekf.has_origin = true;
-    p.ekf.origin_lat_deg = c.origin_lat_deg;
-    p.ekf.origin_lon_deg = c.origin_lon_deg;
-    p.ekf.origin_alt_m = c.origin_alt_m;
-    double lat, lon;
-    sp->robot().local_frame().to_geodetic(c.goal_x_m, c.goal_y_m, &lat, &lon);
-    map::PolarGeometry g;
-    if ((s = map::make_polar_geometry(map::PolarGeometryParams(), &g, err)) != Status::kOk) return s;
-    return loop->init(p, dev, g, lat, lon, slow_far_field ? &slow : nullptr, err);
+    return testing::init_loop_on_course(sp.get(), p, dev, slow_far_field ? &slow : nullptr, loop.get(), err);
   }
   Status step(CycleReport* r, Error* err) {
     const Status s = loop->step(r, err);

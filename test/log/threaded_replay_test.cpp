@@ -32,6 +32,7 @@
 #include "platform/replay/replay_source.h"
 #include "platform/sim/sim_platform.h"
 #include "test/support/lane_course.h"
+#include "test/support/sim_mission.h"
 #include "test/support/test_util.h"
 
 namespace lagr::app {
@@ -90,10 +91,7 @@ control::DrivingLoopParams loop_params(const sim::Course& c) {
   p.long_range = true;
   p.threaded_long_range = true;
   p.long_range_hz = 10.0;  // due every cycle: the worker, held 300 ms, must skip
-  p.ekf.has_origin = true;
-  p.ekf.origin_lat_deg = c.origin_lat_deg;
-  p.ekf.origin_lon_deg = c.origin_lon_deg;
-  p.ekf.origin_alt_m = c.origin_alt_m;
+  testing::set_course_origin(c, &p.ekf);
   return p;
 }
 
