@@ -26,6 +26,15 @@ bool StaticMesh::add_vertex(float x, float y, float z, uint32_t* index) {
   return true;
 }
 
+Vec3f StaticMesh::triangle_normal(const Vec3f& A, const Vec3f& B, const Vec3f& C) {
+  const float ux = B.x - A.x, uy = B.y - A.y, uz = B.z - A.z;
+  const float vx = C.x - A.x, vy = C.y - A.y, vz = C.z - A.z;
+  const float nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+  const float len = std::sqrt(nx * nx + ny * ny + nz * nz);
+  if (!(len > 1e-9f)) return Vec3f{0, 0, 0};
+  return Vec3f{nx / len, ny / len, nz / len};
+}
+
 bool StaticMesh::add_triangle(uint32_t a, uint32_t b, uint32_t c, const Vec3f& inside, Part part, uint32_t object) {
   if (triangle_count_ >= triangles_.size()) {
     overflowed_ = true;
@@ -34,34 +43,21 @@ bool StaticMesh::add_triangle(uint32_t a, uint32_t b, uint32_t c, const Vec3f& i
   const Vec3f& A = vertices_[a];
   const Vec3f& B = vertices_[b];
   const Vec3f& C = vertices_[c];
-  const float ux = B.x - A.x, uy = B.y - A.y, uz = B.z - A.z;
-  const float vx = C.x - A.x, vy = C.y - A.y, vz = C.z - A.z;
-  float nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-  const float len = std::sqrt(nx * nx + ny * ny + nz * nz);
-  if (!(len > 1e-9f)) return true;  // degenerate: nothing to draw
-  nx /= len;
-  ny /= len;
-  nz /= len;
+  const Vec3f n = triangle_normal(A, B, C);
+  if (n.x == 0 && n.y == 0 && n.z == 0) return true;  // degenerate: nothing to draw
   const float ox = (A.x + B.x + C.x) / 3 - inside.x, oy = (A.y + B.y + C.y) / 3 - inside.y,
               oz = (A.z + B.z + C.z) / 3 - inside.z;
   MeshTriangle& t = triangles_[triangle_count_++];
-  if (nx * ox + ny * oy + nz * oz < 0) {
-    t.v[0] = a;
+  // Wound (a, c, b) the normal is exactly -n: the cross product's terms swap, its length does not.
+  t.v[0] = a;
+  if (n.x * ox + n.y * oy + n.z * oz < 0) {
     t.v[1] = c;
     t.v[2] = b;
-    nx = -nx;
-    ny = -ny;
-    nz = -nz;
   } else {
-    t.v[0] = a;
     t.v[1] = b;
     t.v[2] = c;
   }
-  t.nx = nx;
-  t.ny = ny;
-  t.nz = nz;
-  t.object = object;
-  t.part = part;
+  t.object_part = object << 8 | static_cast<uint32_t>(part);
   return true;
 }
 

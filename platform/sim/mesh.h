@@ -17,12 +17,17 @@ struct Vec3f {
   float x = 0, y = 0, z = 0;
 };
 
+// 16 bytes: the normal is not stored but recomputed from the wound vertices (normal()), the
+// object and part share a word. The objects' meshes were the world's largest table (12.8 MB of
+// 32-byte triangles on wooded-path).
 struct MeshTriangle {
   uint32_t v[3];
-  float nx, ny, nz;  // unit outward normal, world frame
-  uint32_t object;   // index of the world object it belongs to
-  Part part;
+  uint32_t object_part;  // object index << 8 | part
+
+  uint32_t object() const { return object_part >> 8; }
+  Part part() const { return static_cast<Part>(object_part & 0xffu); }
 };
+static_assert(sizeof(MeshTriangle) == 16, "a triangle is four words");
 
 class StaticMesh {
  public:
@@ -38,6 +43,11 @@ class StaticMesh {
   uint32_t triangle_count() const { return triangle_count_; }
   const Vec3f* vertices() const { return vertices_.data(); }
   const MeshTriangle* triangles() const { return triangles_.data(); }
+  // A triangle's unit outward normal, world frame: the cross product of its wound edges, the
+  // one function add_triangle oriented it with, so every caller gets the same bits.
+  Vec3f normal(const MeshTriangle& t) const { return triangle_normal(vertices_[t.v[0]], vertices_[t.v[1]], vertices_[t.v[2]]); }
+  // (b - a) x (c - a), normalised; a zero vector when degenerate (length <= 1e-9).
+  static Vec3f triangle_normal(const Vec3f& a, const Vec3f& b, const Vec3f& c);
   bool overflowed() const { return overflowed_; }
 
  private:

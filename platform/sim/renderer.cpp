@@ -37,15 +37,16 @@ Status RenderScratch::init(int w, int h, Error* err) {
   if (w < 1 || h < 1 || w > 8192 || h > 8192)
     return fail(err, Status::kInvalidArgument, "render scratch: %dx%d px", w, h);
   if (width_ != 0) return fail(err, Status::kInvalidArgument, "render scratch: init called twice");
-  const size_t need = 2 * (image_footprint_bytes(w, h, 1, 4) * 2 + image_footprint_bytes(w, h, 3, 4)) +
-                      2 * image_footprint_bytes(w, h, 3, 4) + 4096;
+  const size_t need = 2 * (image_footprint_bytes(w, h, 1, 4) * 2 + image_footprint_bytes(w, 1, 3, 4) +
+                           image_footprint_bytes(w, StereoRenderer::kBlurRingRows, 3, 4)) +
+                      4096;
   Status s = pool_.init(need, err);
   if (s != Status::kOk) return s;
   for (int i = 0; i < 2; ++i) {
     if ((s = pool_.alloc(w, h, 1, &depth_[i], err)) != Status::kOk) return s;
     if ((s = pool_.alloc(w, h, 1, &id_[i], err)) != Status::kOk) return s;
-    if ((s = pool_.alloc(w, h, 3, &radiance_[i], err)) != Status::kOk) return s;
-    if ((s = pool_.alloc(w, h, 3, &blur_[i], err)) != Status::kOk) return s;
+    if ((s = pool_.alloc(w, 1, 3, &radiance_[i], err)) != Status::kOk) return s;
+    if ((s = pool_.alloc(w, StereoRenderer::kBlurRingRows, 3, &blur_[i], err)) != Status::kOk) return s;
   }
   const size_t verts = static_cast<size_t>(StereoRenderer::kRings + 1) * (StereoRenderer::kSpokes + 1) * 3;
   if ((s = mesh_world_.allocate(verts, "terrain mesh", err)) != Status::kOk) return s;
@@ -253,7 +254,8 @@ void StereoRenderer::draw_objects(CameraView* v) {
       const float* d = cam + 3 * (tri.v[2] - o.first_vertex[lod]);
       // Back faces (the outward normal points away from the camera at the origin) are hidden,
       // except inside porous brush.
-      const Eigen::Vector3f n = R * Eigen::Vector3f(tri.nx, tri.ny, tri.nz);
+      const Vec3f nw = mesh.normal(tri);
+      const Eigen::Vector3f n = R * Eigen::Vector3f(nw.x, nw.y, nw.z);
       if (!holes && n.x() * a[0] + n.y() * a[1] + n.z() * a[2] >= 0) continue;
       projector_.draw(v->target, a, b, d, 1u + o.first_tri[lod] + t, holes);
     }
@@ -359,8 +361,7 @@ void StereoRenderer::render_eye(int ci) {
   draw_terrain(v);
   draw_objects(v);
   draw_blades(v);
-  shade(v, ci == 0, frame_, static_cast<uint32_t>(ci));
-  develop(v, frame_, static_cast<uint32_t>(ci));
+  develop(v, ci == 0, frame_, static_cast<uint32_t>(ci));  // shades row by row as it goes
 }
 
 Status StereoRenderer::render(const Eigen::Isometry3d& T_world_from_left, uint32_t frame, RenderedPair* out, Error* err) {

@@ -56,9 +56,10 @@ struct GrassBlade {
 };
 
 // What one render() call fills and uses up before it returns: both cameras' G-buffers (1/z and
-// ids) and radiance, the blur buffer, the frame's terrain mesh and grass stems (~10 MB at
-// 512x384). Renderers that render one at a time on one thread, as the simulated robot's two heads
-// do, can share one: each keeps only its own output images.
+// ids), a radiance row and the lens blur's ring of rows, the frame's terrain mesh and grass stems
+// (6.8 MB at 512x384; whole-image radiance and blur planes were 9.4 MB more). Renderers that
+// render one at a time on one thread, as the simulated robot's two heads do, can share one: each
+// keeps only its own output images.
 class RenderScratch {
  public:
   // @retval kOk, kInvalidArgument (size), kOutOfMemory
@@ -72,8 +73,8 @@ class RenderScratch {
   ImagePool pool_;
   ImageF32 depth_[2];
   ImageF32 id_[2];  // u32 ids in f32-sized planes
-  ImageF32 radiance_[2];
-  ImageF32 blur_[2];
+  ImageF32 radiance_[2];  // one row: shaded, then blurred across into blur_
+  ImageF32 blur_[2];      // kBlurRingRows rows, row r in r % kBlurRingRows
   InitArray<float> mesh_world_;
   InitArray<float> mesh_camera_[2];  // per eye, so the two eyes can render at once
   InitArray<uint8_t> mesh_outside_[2];
@@ -88,6 +89,7 @@ class StereoRenderer {
   static constexpr int kSpokes = 200;            // and spokes across the head's field of view
   static constexpr float kMinRangeM = 0.4f;
   static constexpr float kMaxRangeM = 400.0f;
+  static constexpr int kBlurRingRows = 3;        // the lens blur's vertical taps
 
   // `world` must outlive the renderer; calib gives the image size and intrinsics (the pose comes
   // with each render call). `shared`, when given, is the scratch to render in (it must outlive the
@@ -120,13 +122,13 @@ class StereoRenderer {
     float planes[4][3];                    // side planes of the frustum (camera frame, unit normals)
     Perforation holes;                     // this view's porous-brush test
     DepthTarget target;
-    ImageF32 radiance;  // linear RGB
+    ImageF32 radiance;  // linear RGB, the row being shaded
     ImageU8 image;
     float gain;
     // The eye's own scratch and counts (the two eyes may render at once).
     float* mesh_camera = nullptr;     // the frame's terrain mesh in this camera's frame
     uint8_t* mesh_outside = nullptr;  // per vertex: the view planes it lies beyond
-    ImageF32 blur;
+    ImageF32 blur;      // the ring of rows blurred across (kBlurRingRows)
     uint32_t terrain_triangles = 0, object_triangles = 0, objects_drawn = 0;
   };
   void render_eye(int ci);
@@ -137,8 +139,10 @@ class StereoRenderer {
   void draw_terrain(CameraView* v);
   void draw_objects(CameraView* v);
   void draw_blades(CameraView* v);
-  void shade(CameraView* v, bool want_truth, uint32_t frame, uint32_t camera_index);
-  void develop(CameraView* v, uint32_t frame, uint32_t camera_index);
+  // Shades rows [y_begin, y_end) into radiance rows 0.. (and the truth images when asked).
+  void shade(CameraView* v, bool want_truth, int y_begin, int y_end);
+  // Shades every row (through shade()) and develops it: blur, tone curve, noise into image.
+  void develop(CameraView* v, bool want_truth, uint32_t frame, uint32_t camera_index);
 
   const SimWorld* world_ = nullptr;
   StereoCalib calib_;

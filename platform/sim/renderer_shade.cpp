@@ -41,7 +41,7 @@ void mix3(float* out, const float* a, const float* b, float t) {
 
 }  // namespace
 
-void StereoRenderer::shade(CameraView* v, bool want_truth, uint32_t, uint32_t) {
+void StereoRenderer::shade(CameraView* v, bool want_truth, int y_begin, int y_end) {
   const SimWorld& world = *world_;
   const Terrain& terrain = world.terrain();
   const NoiseTile& noise = world.noise();
@@ -50,12 +50,12 @@ void StereoRenderer::shade(CameraView* v, bool want_truth, uint32_t, uint32_t) {
   const Vec3f sun = world.sun_direction();
   const float S[3] = {sun.x, sun.y, sun.z};
   const float inv_fx = 1.0f / projector_.fx;
-  const int w = calib_.width_px, h = calib_.height_px;
+  const int w = calib_.width_px;
 
-  for (int y = 0; y < h; ++y) {
+  for (int y = y_begin; y < y_end; ++y) {
     const float* depth_row = v->target.depth + y * v->target.stride;
     const uint32_t* id_row = v->target.id + y * v->target.stride;
-    float* out = v->radiance.row(y);
+    float* out = v->radiance.row(y - y_begin);
     float* truth_depth = want_truth ? depth_truth_.row(y) : nullptr;
     uint8_t* truth_class = want_truth ? class_truth_.row(y) : nullptr;
     for (int x = 0; x < w; ++x, out += 3) {
@@ -169,13 +169,14 @@ void StereoRenderer::shade(CameraView* v, bool want_truth, uint32_t, uint32_t) {
           cls = kClassTallGrass;
         } else {
           const MeshTriangle& tri = mesh.triangles()[id - 1];
-          const WorldObject& o = world.objects()[tri.object];
-          n[0] = tri.nx;
-          n[1] = tri.ny;
-          n[2] = tri.nz;
+          const WorldObject& o = world.objects()[tri.object()];
+          const Vec3f nw = mesh.normal(tri);
+          n[0] = nw.x;
+          n[1] = nw.y;
+          n[2] = nw.z;
           const float fp = pixel_m;
           const float var = hash_unit(o.seed);
-          switch (tri.part) {
+          switch (tri.part()) {
             case Part::kBark: {
               const float rx = P[0] - o.x_m, ry = P[1] - o.y_m;
               const float rl = std::sqrt(rx * rx + ry * ry) + 1e-6f;
@@ -232,7 +233,7 @@ void StereoRenderer::shade(CameraView* v, bool want_truth, uint32_t, uint32_t) {
               break;
             }
             case Part::kBarrelPaint: {
-              if (std::fabs(tri.nz) < 0.9f) {
+              if (std::fabs(nw.z) < 0.9f) {
                 const float rx = P[0] - o.x_m, ry = P[1] - o.y_m;
                 const float rl = std::sqrt(rx * rx + ry * ry) + 1e-6f;
                 n[0] = rx / rl;
@@ -307,23 +308,29 @@ void StereoRenderer::shade(CameraView* v, bool want_truth, uint32_t, uint32_t) {
   }
 }
 
-void StereoRenderer::develop(CameraView* v, uint32_t frame, uint32_t camera_index) {
+void StereoRenderer::develop(CameraView* v, bool want_truth, uint32_t frame, uint32_t camera_index) {
   const int w = calib_.width_px, h = calib_.height_px;
-  // Lens blur [1 2 1] / 4 across, then down (edges replicate).
-  for (int y = 0; y < h; ++y) {
-    const float* s = v->radiance.row(y);
-    float* d = v->blur.row(y);
+  // Each row is shaded into the radiance row, then lens-blurred [1 2 1] / 4 across into the ring
+  // (row r in slot r % kBlurRingRows), and down (edges replicate) as the image rows go out: the
+  // same sums as whole-image passes, holding only the three rows the vertical taps read.
+  int next_row = 0;
+  const auto shade_and_blur_row = [&](int r) {
+    shade(v, want_truth, r, r + 1);
+    const float* s = v->radiance.row(0);
+    float* d = v->blur.row(r % kBlurRingRows);
     for (int x = 0; x < w; ++x) {
       const int xl = x > 0 ? x - 1 : 0, xr = x < w - 1 ? x + 1 : w - 1;
       for (int c = 0; c < 3; ++c) d[3 * x + c] = 0.25f * (s[3 * xl + c] + 2.0f * s[3 * x + c] + s[3 * xr + c]);
     }
-  }
+  };
   const uint32_t seed = hash3(world_->course().seed ^ hash_u32(noise_seed_), frame, camera_index);
   const float gain = v->gain * 512.0f;  // radiance to tone-table index (8 / 4096 per step)
   for (int y = 0; y < h; ++y) {
-    const float* up = v->blur.row(y > 0 ? y - 1 : 0);
-    const float* mid = v->blur.row(y);
-    const float* down = v->blur.row(y < h - 1 ? y + 1 : h - 1);
+    const int y_down = y < h - 1 ? y + 1 : h - 1;
+    while (next_row <= y_down) shade_and_blur_row(next_row++);
+    const float* up = v->blur.row((y > 0 ? y - 1 : 0) % kBlurRingRows);
+    const float* mid = v->blur.row(y % kBlurRingRows);
+    const float* down = v->blur.row(y_down % kBlurRingRows);
     uint8_t* o = v->image.row(y);
     for (int x = 0; x < w; ++x) {
       const uint32_t bits = hash3(seed, static_cast<uint32_t>(x), static_cast<uint32_t>(y));

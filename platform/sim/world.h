@@ -98,5 +98,6 @@ class SimWorld {
 };
 
 constexpr int kMaxWorldObjects = 200000;
+static_assert(kMaxWorldObjects < (1 << 24), "an object index fits MeshTriangle::object_part");
 
 }  // namespace lagr::sim
