@@ -132,8 +132,9 @@ $(OUT)/test/$(1)_test: $(call obj_of,$(call find_cpp,test/$(1))) $(TEST_SUPPORT_
 	$(Q)$(CXX) $(TEST_LINK) -o $$@ $$(filter %.o,$$^) $(GTEST_LIB) $(LIBS)
 endef
 $(foreach a,$(TEST_AREAS),$(eval $(call TEST_RULE,$(a))))
-# The HIL test runs the lagr binary as two processes.
+# The HIL test runs the lagr binary as two processes; the app test's memory budget runs it once.
 $(OUT)/test/hil_test: | $(OUT)/lagr
+$(OUT)/test/app_test: | $(OUT)/lagr
 
 define TOOL_RULE
 $(OUT)/tools/$(1): $(call obj_of,$(call find_cpp,tools/$(1))) $(PRODUCT_OBJS)

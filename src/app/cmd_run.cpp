@@ -9,7 +9,6 @@
 // and writes DIR/summary.json, DIR/trajectory.png (the course from above, the driven path, the
 // interventions), polar map snapshots DIR/map_NNNN.png and panels of a few frames DIR/panel_NNNN.png.
 // --log records every input and command for `lagr replay` (app/run_log.h, src/log/README.md).
-#include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
@@ -20,6 +19,7 @@
 #include "app/args.h"
 #include "app/command.h"
 #include "app/long_range_setup.h"
+#include "app/process_memory.h"
 #include "app/run_far_field_score.h"
 #include "app/run_log.h"
 #include "app/run_linux.h"
@@ -101,6 +101,8 @@ int run_run(int argc, char** argv) {
     return 1;
   }
 
+  // Resident memory at the start-up checkpoints, for the `memory:` line and summary.json.
+  const ProcessMemory mem_start = process_memory();
   sim::SimPlatformConfig scfg;
   scfg.course = args.get("course", "wooded-path");
   scfg.robot.seed = static_cast<uint64_t>(seed);
@@ -110,6 +112,7 @@ int run_run(int argc, char** argv) {
     fprintf(stderr, "run: %s\n", err.message);
     return 1;
   }
+  const ProcessMemory mem_sim = process_memory();
   sim::SimRobot& robot = sp.robot();
   const sim::Course& course = sp.world().course();
   static SimVehicleIo io(&robot);
@@ -148,6 +151,7 @@ int run_run(int argc, char** argv) {
     fprintf(stderr, "run: %s\n", err.message);
     return 1;
   }
+  const ProcessMemory mem_far = process_memory();
   static RunRecorder recorder;
   if (args.get("log") != nullptr) {
     static RunConfigText config;
@@ -175,6 +179,7 @@ int run_run(int argc, char** argv) {
     return 1;
   }
 
+  const ProcessMemory mem_init = process_memory();
   static RunTimes times;
   long far_scored = 0, far_correct = 0, far_points = 0;
   const uint64_t end_us = static_cast<uint64_t>(max_time_s * 1e6);
@@ -278,8 +283,8 @@ int run_run(int argc, char** argv) {
   if (long_range && pictures.write_map_snapshot(loop, rep, snapshot_index++, &err) != Status::kOk)
     fprintf(stderr, "run: %s\n", err.message);
 
-  rusage ru;
-  getrusage(RUSAGE_SELF, &ru);
+  // VmHWM, not getrusage's ru_maxrss: the latter keeps the peak of whatever process exec'd us.
+  const ProcessMemory mem_end = process_memory();
   const double lr_ms = times.lr_total.median();
   char path[1200];
   snprintf(path, sizeof path, "%s/summary.json", out_dir);
@@ -298,7 +303,9 @@ int run_run(int argc, char** argv) {
           "  \"ms_per_stage\": {\"short_range_detector\": %.3f, \"short_range_planner\": %.3f, \"short_range_cycle\": %.3f,"
           " \"long_range_stereo\": %.3f, \"long_range_supervisor\": %.3f, \"long_range_classifier\": %.3f,"
           " \"long_range_map\": %.3f, \"long_range_dijkstra\": %.3f, \"long_range_frame\": %.3f},\n"
-          "  \"cycles\": %llu,\n  \"cpu_s\": %.1f,\n  \"sim_world_mib\": %.1f,\n  \"peak_rss_mib\": %.1f,\n  \"far_field\": ",
+          "  \"cycles\": %llu,\n  \"cpu_s\": %.1f,\n  \"sim_world_mib\": %.1f,\n  \"peak_rss_mib\": %.1f,\n"
+          "  \"memory_mib\": {\"simulator\": %.1f, \"far_field\": %.1f, \"loop_and_pictures\": %.1f, \"running\": %.1f},\n"
+          "  \"far_field\": ",
           course.name, long_range ? "on" : "off", seed, reached ? "reached" : "failed", time_s, st.distance_m,
           remaining_m, st.interventions, st.collisions, st.stuck, lr_hz, static_cast<unsigned long long>(loop.long_range_frames()),
           time_s > 0 ? loop.long_range_frames() / (st.time_us * 1e-6) : 0.0, lr_ms > 0 ? 1000.0 / lr_ms : 0.0,
@@ -306,7 +313,8 @@ int run_run(int argc, char** argv) {
           far_scored ? static_cast<double>(far_correct) / far_scored : 0.0, far_scored, far_points, times.detector.median(), times.planner.median(),
           times.cycle.median(), times.lr_stereo.median(), times.lr_supervisor.median(), times.lr_classifier.median(),
           times.lr_map.median(), times.lr_plan.median(), lr_ms, static_cast<unsigned long long>(loop.cycles()),
-          run_cpu_s, sp.world().bytes() / 1048576.0, ru.ru_maxrss / 1024.0);
+          run_cpu_s, sp.world().bytes() / 1048576.0, mem_end.peak_mib, mem_sim.rss_mib - mem_start.rss_mib,
+          mem_far.rss_mib - mem_sim.rss_mib, mem_init.rss_mib - mem_far.rss_mib, mem_end.peak_mib - mem_init.rss_mib);
   // By band against the renderer's truth (learned, colour histograms, raw YUV) and self-scored.
   if (far == nullptr) {
     fputs("null", f);
@@ -316,6 +324,11 @@ int run_run(int argc, char** argv) {
   }
   fputs("\n}\n", f);
   fclose(f);
+  // Where the peak went: the binary's start, the simulated world and cameras, the far field, the
+  // driving loop with the run's pictures and log, and what running added (all resident MiB).
+  printf("memory: peak_rss_mib=%.1f start=%.1f simulator=%.1f far_field=%.1f loop_and_pictures=%.1f running=%.1f\n",
+         mem_end.peak_mib, mem_start.rss_mib, mem_sim.rss_mib - mem_start.rss_mib, mem_far.rss_mib - mem_sim.rss_mib,
+         mem_init.rss_mib - mem_far.rss_mib, mem_end.peak_mib - mem_init.rss_mib);
   printf("result: course=%s long_range=%s goal=%s time_s=%.1f distance_m=%.1f interventions=%d\n", course.name,
          long_range ? "on" : "off", reached ? "reached" : "failed", time_s, st.distance_m, st.interventions);
   return reached ? 0 : 1;

@@ -62,13 +62,21 @@ Status RunPictures::init_without_course(const char* out_dir, Error* err) {
 
 Status RunPictures::alloc_pictures(int course_width, int course_height, Error* err) {
   const int panel_w = 512 * 2, panel_h = 384 + kMapPx;
-  const size_t bytes = image_footprint_bytes(course_width, course_height, 3, 1) +
-                       image_footprint_bytes(kMapPx, kMapPx, 3, 1) + image_footprint_bytes(panel_w, panel_h, 3, 1) +
-                       image_footprint_bytes(512, 384, 3, 1);
+  const size_t course_bytes = image_footprint_bytes(course_width, course_height, 3, 1);
+  const size_t panel_bytes = image_footprint_bytes(panel_w, panel_h, 3, 1);
+  const size_t bytes = (course_bytes > panel_bytes ? course_bytes : panel_bytes) +
+                       image_footprint_bytes(kMapPx, kMapPx, 3, 1) + image_footprint_bytes(512, 384, 3, 1);
   Status s = pool_.init(bytes, err);
-  if (s == Status::kOk) s = pool_.alloc(course_width, course_height, 3, &course_, err);
+  // The course picture and the panel share their bytes (the smaller carved first, then released):
+  // each write redraws every pixel of its own picture, so neither reads what the other left.
+  const size_t shared = pool_.mark();
+  const bool course_first = course_bytes <= panel_bytes;
+  if (s == Status::kOk) s = course_first ? pool_.alloc(course_width, course_height, 3, &course_, err)
+                                         : pool_.alloc(panel_w, panel_h, 3, &panel_, err);
+  if (s == Status::kOk) pool_.release_to(shared);
+  if (s == Status::kOk) s = course_first ? pool_.alloc(panel_w, panel_h, 3, &panel_, err)
+                                         : pool_.alloc(course_width, course_height, 3, &course_, err);
   if (s == Status::kOk) s = pool_.alloc(kMapPx, kMapPx, 3, &map_, err);
-  if (s == Status::kOk) s = pool_.alloc(panel_w, panel_h, 3, &panel_, err);
   if (s == Status::kOk) s = pool_.alloc(512, 384, 3, &scratch_, err);
   return s;
 }

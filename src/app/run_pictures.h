@@ -49,7 +49,7 @@ class RunPictures {
   const char* out_dir_ = "";
   sim::CourseMapView view_;
   ImagePool pool_;
-  ImageU8 course_;
+  ImageU8 course_;  // the same bytes as panel_ (alloc_pictures)
   ImageU8 map_;
   ImageU8 panel_;
   ImageU8 scratch_;

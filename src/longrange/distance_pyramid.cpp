@@ -16,7 +16,8 @@ int band_width_for(double source_width_px, double scale) {
 
 }  // namespace
 
-Status DistancePyramid::init(const StereoCalib& calib, const PyramidParams& p, ImagePool* pool, Error* err) {
+Status DistancePyramid::init(const StereoCalib& calib, const PyramidParams& p, ImagePool* pool, Error* err,
+                             const DistancePyramid* sat_from) {
   if (ready_) return fail(err, Status::kInvalidArgument, "pyramid: init called twice");
   Status s = validate_stereo_calib(calib, err);
   if (s != Status::kOk) return s;
@@ -71,11 +72,20 @@ Status DistancePyramid::init(const StereoCalib& calib, const PyramidParams& p, I
                 calib.height_px, kMaxSatPixels);
   }
   void* mem = nullptr;
-  if ((s = pool->alloc_raw(sizeof(uint32_t) * 3 * (calib.width_px + 1) * (calib.height_px + 1), &mem, err)) !=
-      Status::kOk) {
-    return s;
+  if (sat_from != nullptr) {
+    if (sat_from->sat_ == nullptr || sat_from->calib_.width_px != calib.width_px ||
+        sat_from->calib_.height_px != calib.height_px) {
+      return fail(err, Status::kInvalidArgument, "pyramid: cannot share the summed-area table of a %dx%d pyramid",
+                  sat_from->calib_.width_px, sat_from->calib_.height_px);
+    }
+    sat_ = sat_from->sat_;  // build_sat() rewrites all of it before any read
+  } else {
+    if ((s = pool->alloc_raw(sizeof(uint32_t) * 3 * (calib.width_px + 1) * (calib.height_px + 1), &mem, err)) !=
+        Status::kOk) {
+      return s;
+    }
+    sat_ = static_cast<uint32_t*>(mem);
   }
-  sat_ = static_cast<uint32_t*>(mem);
   if ((s = pool->alloc_raw(sizeof(PyramidWindow) * total, &mem, err)) != Status::kOk) return s;
   windows_ = static_cast<PyramidWindow*>(mem);
   window_count_ = total;

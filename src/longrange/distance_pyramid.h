@@ -104,10 +104,13 @@ class DistancePyramid {
   DistancePyramid& operator=(const DistancePyramid&) = delete;
 
   // Sizes the bands for the calibration's image (widths and scales do not depend on the ground,
-  // only the rows do).
+  // only the rows do). `sat_from`, when given, is an initialised pyramid of the same image size
+  // whose summed-area table this one builds in too (build()'s scratch, 2.4 MB at 512x384, dead
+  // between builds): the two must never build() at once.
   // @retval kOk, kInvalidArgument (calibration, params: bands, distances, scale < 1, margins; or a
-  //         band narrower than one window), kOutOfMemory
-  Status init(const StereoCalib& calib, const PyramidParams& params, ImagePool* pool, Error* err);
+  //         band narrower than one window; a sat_from of another size), kOutOfMemory
+  Status init(const StereoCalib& calib, const PyramidParams& params, ImagePool* pool, Error* err,
+              const DistancePyramid* sat_from = nullptr);
 
   // Places the bands on the view's ground (rows and window geometry) without touching pixels.
   // @retval kOk, kInvalidArgument (not initialised, or the view's camera differs in size)
@@ -151,7 +154,7 @@ class DistancePyramid {
   features::PlanarF32 norm_[kMaxPyramidBands];
   features::PlanarF32 coverage_[kMaxPyramidBands];
   features::InputNormalizer normalizer_;
-  uint32_t* sat_ = nullptr;  // (width + 1) x (height + 1) x RGB summed-area table
+  uint32_t* sat_ = nullptr;  // (width + 1) x (height + 1) x RGB summed-area table (maybe shared: init)
   PyramidWindow* windows_ = nullptr;
   int window_count_ = 0;
   bool ready_ = false;

@@ -5,7 +5,8 @@
 namespace lagr::longrange {
 
 Status LongRangeVision::init(const StereoCalib& calib, const LongRangeParams& params,
-                             const features::DbnWeights& weights, ImagePool* pool, Error* err) {
+                             const features::DbnWeights& weights, ImagePool* pool, Error* err,
+                             const LongRangeVision* scratch_from) {
   if (ready_) return fail(err, Status::kInvalidArgument, "long-range vision: init called twice");
   if (!(params.min_coverage >= 0 && params.min_coverage <= 1) ||
       !(params.min_label_confidence >= 0 && params.min_label_confidence <= 1)) {
@@ -14,7 +15,9 @@ Status LongRangeVision::init(const StereoCalib& calib, const LongRangeParams& pa
   }
   Status s = model_.init(calib, err);
   if (s != Status::kOk) return s;
-  if ((s = pyramid_.init(calib, params.pyramid, pool, err)) != Status::kOk) return s;
+  if ((s = pyramid_.init(calib, params.pyramid, pool, err, scratch_from ? &scratch_from->pyramid_ : nullptr)) !=
+      Status::kOk)
+    return s;
   if ((s = features_.init(pyramid_, weights, pool, err)) != Status::kOk) return s;
   if ((s = classifier_.init(params.classifier, err)) != Status::kOk) return s;
   void* mem = nullptr;

@@ -72,9 +72,12 @@ class LongRangeVision {
   LongRangeVision(const LongRangeVision&) = delete;
   LongRangeVision& operator=(const LongRangeVision&) = delete;
 
-  // @retval kOk, kInvalidArgument (calibration, parameters, weights), kOutOfMemory
+  // `scratch_from`, when given, is an initialised vision of the same image size whose per-frame
+  // scratch (the pyramid's summed-area table) this one uses too: the two must never process() at
+  // once (LongRangeVisionClassifier runs one head at a time).
+  // @retval kOk, kInvalidArgument (calibration, parameters, weights, scratch_from), kOutOfMemory
   Status init(const StereoCalib& calib, const LongRangeParams& params, const features::DbnWeights& weights,
-              ImagePool* pool, Error* err);
+              ImagePool* pool, Error* err, const LongRangeVision* scratch_from = nullptr);
 
   // The ground the pyramid is levelled on: a plane in the vehicle frame (normal up, normal . p =
   // offset_m), as the supervisor fits it. Places the windows (their boxes and ground points).

@@ -1,0 +1,115 @@
+// The peak resident memory of a simulated `lagr run`, measured in a fresh process: the lagr binary
+// built beside this test, fork + exec'd (a forked copy of the test binary would carry the test's
+// own pages, and ru_maxrss keeps the pre-exec peak), reporting its own VmHWM on its `memory:` line.
+// Memory is not timing: the figure does not depend on the machine's load, so it is asserted.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "test/support/test_util.h"
+
+namespace lagr::app {
+namespace {
+
+// The budget a short simulated run's peak must stay under (MiB), simulated world and cameras
+// included: 3 simulated seconds reach the start-up peak (the classifier rings then fill for a few
+// MiB more over a whole run). Measured 2026-12-18: wooded-path 85.5, cul-de-sac 92.3 (long range
+// on). The goal is 64 MiB; README "What falls short" says what is left.
+constexpr double kRunPeakBudgetMib = 96.0;
+// The controller's and the run's share (everything after the simulator's start-up): 36.5 on both.
+constexpr double kControllerBudgetMib = 40.0;
+
+// True when this binary was built with a sanitizer: its shadow memory makes RSS another figure.
+constexpr bool kSanitized =
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+    true;
+#else
+    false;
+#endif
+#else
+    false;
+#endif
+
+// The lagr binary built beside this test (build/lagr for build/test/app_test).
+std::string lagr_binary() {
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) return "build/lagr";
+  exe[n] = '\0';
+  std::string p(exe);
+  p = p.substr(0, p.rfind('/'));  // build/test
+  p = p.substr(0, p.rfind('/'));  // build
+  return p + "/lagr";
+}
+
+// Runs `lagr ARGS...` exec'd in a child, its stdout and stderr into output_path; its exit status.
+int exec_lagr(const std::vector<std::string>& args, const std::string& output_path) {
+  const std::string bin = lagr_binary();
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(bin.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  fflush(stdout);
+  fflush(stderr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  if (pid < 0 || waitpid(pid, &status, 0) != pid) return -1000;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The value after ` key=` on the `memory:` line, or -1.
+double memory_field(const std::string& out, const std::string& key) {
+  const size_t line = out.find("\nmemory: ");
+  if (line == std::string::npos) return -1;
+  const size_t k = out.find(" " + key + "=", line);
+  if (k == std::string::npos || k > out.find('\n', line + 1)) return -1;
+  return atof(out.c_str() + k + key.size() + 2);
+}
+
+void expect_run_within_budget(const std::string& course) {
+  if (testing::under_emulation() || kSanitized) {
+    printf("skip: %s: resident memory under %s is not the product's\n",
+           ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+           kSanitized ? "a sanitizer" : "emulation");
+    GTEST_SKIP() << "RSS means something else here";
+  }
+  if (!testing::file_exists(lagr_binary())) GTEST_SKIP() << lagr_binary() << " is not built";
+  const std::string dir = testing::scratch_dir("run_memory_" + course);
+  const int rc = exec_lagr({"run", "--course", course, "--max-time-s", "3", "--snapshots", "1", "--out", dir},
+                           dir + "/out.txt");
+  const std::string out = testing::read_file(dir + "/out.txt");
+  ASSERT_EQ(rc, 1) << out;  // 1: the goal is not reached in 3 s
+  const double peak = memory_field(out, "peak_rss_mib");
+  const double start = memory_field(out, "start"), simulator = memory_field(out, "simulator");
+  ASSERT_GT(peak, 0) << out;
+  ASSERT_GT(simulator, 0) << out;
+  printf("%s: peak %.1f MiB, simulator %.1f, controller and run %.1f\n", course.c_str(), peak, simulator,
+         peak - start - simulator);
+  EXPECT_LE(peak, kRunPeakBudgetMib) << out;
+  EXPECT_LE(peak - start - simulator, kControllerBudgetMib) << out;
+}
+
+TEST(RunMemory, WoodedPathPeakWithinBudget) { expect_run_within_budget("wooded-path"); }
+TEST(RunMemory, CulDeSacPeakWithinBudget) { expect_run_within_budget("cul-de-sac"); }
+
+}  // namespace
+}  // namespace lagr::app
