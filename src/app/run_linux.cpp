@@ -1,7 +1,6 @@
 #include "app/run_linux.h"
 
 #include <signal.h>
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,7 @@
 
 #include "app/linux_platform.h"
 #include "app/long_range_setup.h"
+#include "app/process_memory.h"
 #include "app/run_log.h"
 #include "control/driving_loop.h"
 #include "control/supervisor_gate.h"
@@ -229,10 +229,9 @@ int run_on_linux(const Args& args) {
            ls.latency_median_ms, ls.latency_max_ms, ls.worker_cpu_median_ms, ls.worker_cpu_max_ms, ls.worker_nice,
            ls.nice_applied ? "" : " (setpriority refused)");
   }
-  // The controller's whole footprint on the robot (no simulated world in this process).
-  rusage ru;
-  getrusage(RUSAGE_SELF, &ru);
-  printf("memory: peak_rss_mib=%.1f\n", ru.ru_maxrss / 1024.0);
+  // The controller's whole footprint on the robot (no simulated world in this process): VmHWM,
+  // which, unlike ru_maxrss, does not keep the peak of a process that exec'd us.
+  printf("memory: peak_rss_mib=%.1f\n", process_memory().peak_mib);
   printf("result: course=%s long_range=%s goal=%s time_s=%.1f distance_m=%.1f interventions=%d\n", label,
          long_range ? "on" : "off", reached ? "reached" : "failed", time_s, distance_m, interventions);
   fflush(stdout);
