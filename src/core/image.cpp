@@ -17,18 +17,22 @@ size_t image_footprint_bytes(int width, int height, int channels, size_t sample_
   return stride * static_cast<size_t>(height) + kRowPadBytes;
 }
 
-ImagePool::~ImagePool() { free(block_); }
+ImagePool::~ImagePool() { free(raw_); }
 
 Status ImagePool::init(size_t capacity_bytes, Error* err) {
   if (block_ != nullptr) return fail(err, Status::kInvalidArgument, "image pool already initialised");
   if (capacity_bytes == 0) return fail(err, Status::kInvalidArgument, "image pool of zero bytes");
   const size_t cap = round_up(capacity_bytes, kImageAlignBytes);
-  block_ = static_cast<uint8_t*>(aligned_alloc(kImageAlignBytes, cap));
-  if (block_ == nullptr) {
+  // calloc, not aligned_alloc + memset: a fresh block is zero already and calloc leaves its pages
+  // untouched, so a buffer carved for the worst case costs resident memory only where it is used.
+  raw_ = static_cast<uint8_t*>(calloc(cap + kImageAlignBytes, 1));
+  if (raw_ == nullptr) {
     return fail(err, Status::kOutOfMemory, "cannot reserve %zu bytes for the image pool", cap);
   }
+  block_ = raw_ + (kImageAlignBytes - reinterpret_cast<uintptr_t>(raw_) % kImageAlignBytes) % kImageAlignBytes;
   capacity_ = cap;
   used_ = 0;
+  clean_from_ = 0;
   return Status::kOk;
 }
 
@@ -39,8 +43,11 @@ Status ImagePool::alloc_raw(size_t bytes, void** out, Error* err) {
                 used_, capacity_, need);
   }
   *out = block_ + used_;
-  memset(*out, 0, need);
+  // Bytes never handed out are still calloc's zeros; only those a released view may have dirtied
+  // are cleared.
+  if (used_ < clean_from_) memset(*out, 0, (clean_from_ - used_ < need ? clean_from_ - used_ : need));
   used_ += need;
+  if (used_ > clean_from_) clean_from_ = used_;
   return Status::kOk;
 }
 

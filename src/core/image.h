@@ -105,9 +105,11 @@ class ImagePool {
   Status alloc_bytes(int width, int height, int channels, size_t sample_bytes, void** out,
                      size_t* stride_bytes, Error* err);
 
-  uint8_t* block_ = nullptr;
+  uint8_t* raw_ = nullptr;    // calloc'd, kImageAlignBytes over
+  uint8_t* block_ = nullptr;  // raw_ aligned up
   size_t capacity_ = 0;
   size_t used_ = 0;
+  size_t clean_from_ = 0;  // bytes at and past this offset have never been handed out (still zero)
 };
 
 // Copies samples between views of the same shape (strides may differ).

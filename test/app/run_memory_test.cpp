@@ -18,12 +18,12 @@ namespace lagr::app {
 namespace {
 
 // The budget a short simulated run's peak must stay under (MiB), simulated world and cameras
-// included: 3 simulated seconds reach the start-up peak (the classifier rings then fill for a few
-// MiB more over a whole run). Measured 2026-12-18: wooded-path 85.5, cul-de-sac 92.3 (long range
-// on). The goal is 64 MiB; README "What falls short" says what is left.
-constexpr double kRunPeakBudgetMib = 96.0;
-// The controller's and the run's share (everything after the simulator's start-up): 36.5 on both.
-constexpr double kControllerBudgetMib = 40.0;
+// included: 3 simulated seconds touch nearly all a run will (a whole run adds a few MiB as the
+// classifier rings fill). Measured 2026-12-18: wooded-path 76.2, cul-de-sac 83.0 (long range on).
+// The goal is 64 MiB; README "What falls short" says what is left.
+constexpr double kRunPeakBudgetMib = 86.0;
+// The controller's and the run's share (everything after the simulator's start-up): 31.3 and 30.5.
+constexpr double kControllerBudgetMib = 36.0;
 
 // True when this binary was built with a sanitizer: its shadow memory makes RSS another figure.
 constexpr bool kSanitized =
