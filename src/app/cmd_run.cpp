@@ -23,6 +23,7 @@
 #include "app/run_far_field_score.h"
 #include "app/run_log.h"
 #include "app/run_linux.h"
+#include "app/route_trace.h"
 #include "app/run_pictures.h"
 #include "app/sim_vehicle_io.h"
 #include "control/driving_loop.h"
@@ -218,6 +219,7 @@ int run_run(int argc, char** argv) {
              rep.plan.score.near_miss, rep.plan.score.map, rep.gate_stopped, rep.detector.valid_px,
              rep.plan.straight_line_fallback);
     }
+    if (trace && rep.long_range_ran) print_route_trace(loop, rep);
     if (rep.frame) {
       times.detector.add(rep.detector_ms);
       times.planner.add(rep.planner_ms);

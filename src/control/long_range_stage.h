@@ -30,13 +30,33 @@ constexpr int kMaxLongRangeHeads = 2;
 // the cameras see, through what they do not, and the robot turns away from the trail it is on.
 // When the map cuts the robot off the planner steers by the straight line (short_range_planner.h).
 constexpr float kLethalCellPenaltyM = 0.0f;
-// Out to here the short-range grid (5 m of stereo heights) judges obstacles, not the map.
-constexpr float kGridReachM = 5.0f;
+// Under the robot (1 m) a lethal cell is dear ground, not a wall: a stray "obstacle" label there
+// must not cut the robot off; the short-range grid judges what is really there. Out to 5 m, as
+// before, the cost-to-goal ran through the scrub beside the trail at the unknown factor, and the
+// robot followed it into the scrub.
+constexpr float kGridReachM = 1.0f;
+constexpr float kNearLethalCost = 254.0f;
+// Walls grow by the robot's half-width (0.35 m) and a little: a gap it cannot pass closes, and the
+// stereo supervisor's walls (one label per window, at the foot of what it saw: a speckled line
+// along a scrub's face) become solid. Within 0.7 m ground costs at least 96 (a traversal factor
+// of 4), so a route keeps to the middle of a trail instead of grazing its edge.
+constexpr float kInflateM = 0.4f;
+constexpr float kClearanceM = 0.7f;
+constexpr float kClearanceCost = 96.0f;
+// Past 60 m a lethal cell costs 254 instead: cells there are 10-70 m deep, their verdicts the
+// classifier's, and a ring of "trees" round the goal 100 m off otherwise left the whole map
+// without a route (Dijkstra settled 4-30 cells; measured on wooded-path at x = 36-44 m).
+constexpr float kFarLethalFromM = 60.0f;
 
 inline plan::CostToGoalParams far_map_cost_to_goal_params() {
   plan::CostToGoalParams p;
   p.lethal_penalty_m = kLethalCellPenaltyM;
   p.grid_reach_m = kGridReachM;
+  p.near_lethal_cost = kNearLethalCost;
+  p.inflate_m = kInflateM;
+  p.clearance_m = kClearanceM;
+  p.clearance_cost = kClearanceCost;
+  p.far_lethal_from_m = kFarLethalFromM;
   return p;
 }
 

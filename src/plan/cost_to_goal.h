@@ -20,9 +20,19 @@
 // like a detour round what is in it: a band of fine near cells (stereo, 0.25 m) costs many
 // penalties, one deep far cell costs one, and any opening is still preferred. The short-range
 // grid, not this map, is what keeps the robot out of real obstacles.
-// Within grid_reach_m of the map centre (the robot) lethal cells count as unknown, in the copy of
-// the map the result keeps too: there the short-range grid, which sees heights at 0.1 m, decides,
-// and a stray "obstacle" window label must not throw the goal's gradient about under the robot.
+// Within grid_reach_m of the map centre (the robot) lethal cells count as unknown, or as known
+// cells of near_lethal_cost when that is set, in the copy of the map the result keeps too: there
+// the short-range grid, which sees heights at 0.1 m, decides, and a stray "obstacle" window label
+// must not throw the goal's gradient about under the robot.
+// Beyond far_lethal_from_m lethal cells count as known cells of far_lethal_cost: cells there are
+// tens of metres deep, their verdicts the classifier's guesses, and a ring of them round a far
+// goal would otherwise leave the whole map without a route (Dijkstra settles a handful of cells).
+// Walls are inflated by the robot's size: every other cell whose centre lies within inflate_m of
+// a lethal cell's centre is lethal too (a gap the robot cannot pass closes; within grid_reach_m
+// and beyond far_lethal_from_m it takes those costs instead), and within clearance_m it costs at
+// least clearance_cost (a route that grazes a wall would pull the short range into it). Only the
+// rings whose cells are closer together than clearance_m need it; the map's own lethal cells are
+// the sources, so a wall the grid's reach softens keeps its inflation.
 //
 // Sources. A goal on the map seeds its cell with the goal's distance from the cell centre. A goal
 // beyond the map's outer edge is reached past the edge by a straight line (the paper's planner):
@@ -54,6 +64,12 @@ struct CostToGoalParams {
   float outside_factor = 1.0f;   // past the map edge: free straight line to the goal
   float lethal_penalty_m = 0.0f; // cost of entering a lethal cell (see above); 0: impassable
   float grid_reach_m = 0.0f;     // lethal cells of the rings inside this range count as unknown
+  float near_lethal_cost = 0.0f; // ...or, when > 0, as a known cell of this map cost (1..254)
+  float far_lethal_from_m = 0.0f;  // lethal cells of the rings beyond this range (0: none)...
+  float far_lethal_cost = 254.0f;  // ...count as known cells of this map cost (1..254)
+  float inflate_m = 0.0f;        // cells whose centre is this close to a lethal cell's are lethal too
+  float clearance_m = 0.0f;      // cells whose centre is this close to a lethal cell's...
+  float clearance_cost = 0.0f;   // ...cost at least this much (0: no clearance)
 };
 
 constexpr float kUnreachable = 3.0e38f;
@@ -113,6 +129,7 @@ class CostToGoal {
   int cell_of_point(const CostToGoalResult& r, double x_m, double y_m) const;
 
  private:
+  void apply_clearance(const uint8_t* map_cost, uint8_t* out) const;
   void heap_push_or_decrease(int cell, float key);
   int heap_pop();
   void sift_up(int pos);
@@ -133,6 +150,8 @@ class CostToGoal {
   float* key_ = nullptr;
   uint8_t* done_ = nullptr;
   int heap_size_ = 0;
+  int clearance_rings_ = 0;      // rings whose cells are small enough to need a clearance
+  int far_cells_from_ = 0;       // the first cell of the rings beyond far_lethal_from_m (cell_count(): none)
 };
 
 }  // namespace lagr::plan
