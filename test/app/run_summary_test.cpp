@@ -28,7 +28,11 @@ TEST(RunSummary, FarFieldFiguresByBandAgainstTruthAndSelfScored) {
   ASSERT_NE(far, std::string::npos) << json;
   const double frames = number_after(json, "frames", far);
   EXPECT_GE(frames, 3) << json;  // 2 Hz once the first GPS fix is in
-  EXPECT_EQ(number_after(json, "long_range_frames"), frames);
+  // Every classified frame is scored; a frame whose supervisor fits no ground plane is not
+  // classified (as where the robot faces a scrub wall), so a few may be missing.
+  const double lr_frames = number_after(json, "long_range_frames");
+  EXPECT_LE(frames, lr_frames);
+  EXPECT_GE(frames, 0.8 * lr_frames);
   // Truth: every band is there, and far windows were scored for all three predictors.
   const size_t truth = json.find("\"truth\": {", far);
   ASSERT_NE(truth, std::string::npos);
