@@ -2,9 +2,6 @@
 // built beside this test, fork + exec'd (a forked copy of the test binary would carry the test's
 // own pages, and ru_maxrss keeps the pre-exec peak), reporting its own VmHWM on its `memory:` line.
 // Memory is not timing: the figure does not depend on the machine's load, so it is asserted.
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <string>
@@ -12,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "test/support/built_lagr.h"
 #include "test/support/test_util.h"
 
 namespace lagr::app {
@@ -39,43 +37,6 @@ constexpr bool kSanitized =
     false;
 #endif
 
-// The lagr binary built beside this test (build/lagr for build/test/app_test).
-std::string lagr_binary() {
-  char exe[4096];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n <= 0) return "build/lagr";
-  exe[n] = '\0';
-  std::string p(exe);
-  p = p.substr(0, p.rfind('/'));  // build/test
-  p = p.substr(0, p.rfind('/'));  // build
-  return p + "/lagr";
-}
-
-// Runs `lagr ARGS...` exec'd in a child, its stdout and stderr into output_path; its exit status.
-int exec_lagr(const std::vector<std::string>& args, const std::string& output_path) {
-  const std::string bin = lagr_binary();
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(bin.c_str()));
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  fflush(stdout);
-  fflush(stderr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int fd = open(output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-      close(fd);
-    }
-    execv(bin.c_str(), argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (pid < 0 || waitpid(pid, &status, 0) != pid) return -1000;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 // The value after ` key=` on the `memory:` line, or -1.
 double memory_field(const std::string& out, const std::string& key) {
   const size_t line = out.find("\nmemory: ");
@@ -92,9 +53,9 @@ void expect_run_within_budget(const std::string& course) {
            kSanitized ? "a sanitizer" : "emulation");
     GTEST_SKIP() << "RSS means something else here";
   }
-  if (!testing::file_exists(lagr_binary())) GTEST_SKIP() << lagr_binary() << " is not built";
+  if (!testing::file_exists(testing::built_lagr_path())) GTEST_SKIP() << testing::built_lagr_path() << " is not built";
   const std::string dir = testing::scratch_dir("run_memory_" + course);
-  const int rc = exec_lagr({"run", "--course", course, "--max-time-s", "3", "--snapshots", "1", "--out", dir},
+  const int rc = testing::exec_built_lagr({"run", "--course", course, "--max-time-s", "3", "--snapshots", "1", "--out", dir},
                            dir + "/out.txt");
   const std::string out = testing::read_file(dir + "/out.txt");
   ASSERT_EQ(rc, 1) << out;  // 1: the goal is not reached in 3 s

@@ -26,6 +26,7 @@
 #include "log/log_format.h"
 #include "log/log_reader.h"
 #include "log/log_streams.h"
+#include "test/support/built_lagr.h"
 #include "test/support/lane_course.h"
 #include "test/support/test_util.h"
 
@@ -40,18 +41,6 @@ bool ptys_available() {
   return true;
 }
 
-// The lagr binary built beside this test (build/lagr for build/test/hil_test).
-std::string lagr_binary() {
-  char exe[4096];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n <= 0) return "build/lagr";
-  exe[n] = '\0';
-  std::string p(exe);
-  p = p.substr(0, p.rfind('/'));  // build/test
-  p = p.substr(0, p.rfind('/'));  // build
-  return p + "/lagr";
-}
-
 struct HilRun {
   int status = -1;
   std::string out, run_log, sim_log;
@@ -62,7 +51,7 @@ HilRun run_hil(const std::string& name, const std::string& extra) {
   const std::string dir = testing::scratch_dir("hil_" + name);
   const std::string course = dir + "/hil-lane.course";
   EXPECT_TRUE(testing::write_file(course, testing::lane_course_text("hil-lane", 45, 70)));
-  const std::string cmd = "tools/hil/run_hil.sh --lagr " + lagr_binary() + " --course " + course + " --run-dir " +
+  const std::string cmd = "tools/hil/run_hil.sh --lagr " + testing::built_lagr_path() + " --course " + course + " --run-dir " +
                           dir + "/run --keep " + extra + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
@@ -96,9 +85,10 @@ double field(const std::string& text, const std::string& prefix, const std::stri
            ::testing::UnitTest::GetInstance()->current_test_info()->name());              \
     GTEST_SKIP() << "no ptys";                                                             \
   }                                                                                        \
-  if (!testing::file_exists(lagr_binary())) {                                              \
-    printf("skip: %s: %s is not built\n", ::testing::UnitTest::GetInstance()->current_test_info()->name(), \
-           lagr_binary().c_str());                                                         \
+  if (!testing::file_exists(testing::built_lagr_path())) {                                 \
+    printf("skip: %s: %s is not built\n",                                                  \
+           ::testing::UnitTest::GetInstance()->current_test_info()->name(),                 \
+           testing::built_lagr_path().c_str());                                            \
     GTEST_SKIP() << "no lagr binary";                                                      \
   }
 
@@ -153,7 +143,7 @@ TEST(Hil, ClosingTheCanPeerStopsTheRobotWithALogLine) {
 
 // The output of `lagr ARGS` (stdout and stderr) and its exit status.
 int lagr_output(const std::string& args, std::string* out) {
-  FILE* p = popen((lagr_binary() + " " + args + " 2>&1").c_str(), "r");
+  FILE* p = popen((testing::built_lagr_path() + " " + args + " 2>&1").c_str(), "r");
   if (p == nullptr) return -1;
   char buf[512];
   while (fgets(buf, sizeof buf, p)) *out += buf;

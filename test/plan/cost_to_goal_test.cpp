@@ -30,6 +30,35 @@ map::PolarGeometry small_geometry() {
   return g;
 }
 
+// A solver on the default geometry (0.25 m rings out to 10 m, 79 rings, 180 bins) with its result
+// allocated; map_of() gives a map of one cost with lethal cells wherever wall(x, y) of a cell's
+// centre says.
+struct DefaultSolver {
+  CostToGoal ctg;
+  CostToGoalResult r;
+  explicit DefaultSolver(const CostToGoalParams& p) {
+    map::PolarGeometry g;
+    Error err;
+    const bool ok = map::make_polar_geometry(map::PolarGeometryParams(), &g, &err) == Status::kOk &&
+                    ctg.init(g, p, &err) == Status::kOk && ctg.allocate(&r, &err) == Status::kOk;
+    EXPECT_TRUE(ok) << err.message;
+  }
+  ~DefaultSolver() { CostToGoal::release(&r); }
+  template <class Wall>
+  std::vector<uint8_t> map_of(uint8_t fill, Wall wall) const {
+    std::vector<uint8_t> cost(ctg.cell_count(), fill);
+    for (int c = 0; c < ctg.cell_count(); ++c)
+      if (wall(ctg.cell_dx_m(c), ctg.cell_dy_m(c))) cost[c] = map::kCostLethal;
+    return cost;
+  }
+  Status solve(const std::vector<uint8_t>& cost, double gx, double gy) {
+    Error err;
+    const Status s = ctg.solve(cost.data(), 0, 0, gx, gy, 1, &r, &err);
+    EXPECT_EQ(s, Status::kOk) << err.message;
+    return s;
+  }
+};
+
 // The reference: every edge relaxed until a fixed point, from the same sources.
 std::vector<float> brute_force(const CostToGoal& ctg, const uint8_t* cost, double cx, double cy, double gx, double gy,
                                const CostToGoalParams& p) {
@@ -259,35 +288,20 @@ TEST(CostToGoal, PastTheMapEdgeTheGoalIsAStraightLine) {
 // With near_lethal_cost set, a wall within the grid's reach is dear ground instead of free
 // (unknown): the short range still judges it, but the cost-to-goal no longer runs through it.
 TEST(CostToGoal, ANearWallCanBeMadeDearInsteadOfUnknown) {
-  map::PolarGeometry g;
-  Error err;
-  ASSERT_EQ(map::make_polar_geometry(map::PolarGeometryParams(), &g, &err), Status::kOk);
   CostToGoalParams p;
   p.grid_reach_m = 5.0f;
   p.near_lethal_cost = 254.0f;
-  static CostToGoal ctg;
-  ASSERT_EQ(ctg.init(g, p, &err), Status::kOk) << err.message;
-  CostToGoalResult r;
-  ASSERT_EQ(ctg.allocate(&r, &err), Status::kOk);
-  std::vector<uint8_t> cost(ctg.cell_count(), 1);
-  int near_wall = -1;
-  for (int c = 0; c < ctg.cell_count(); ++c) {
-    const float x = ctg.cell_dx_m(c), y = ctg.cell_dy_m(c);
-    if (std::fabs(y) < 2.0f && std::fabs(x - 3.0f) < 0.3f) {
-      cost[c] = map::kCostLethal;
-      if (std::fabs(y) < 0.2f) near_wall = c;
-    }
-  }
-  ASSERT_GE(near_wall, 0);
-  ASSERT_EQ(ctg.solve(cost.data(), 0, 0, 12, 0, 1, &r, &err), Status::kOk) << err.message;
-  EXPECT_EQ(r.map_cost[near_wall], 254);
+  DefaultSolver s(p);
+  const std::vector<uint8_t> cost =
+      s.map_of(1, [](float x, float y) { return std::fabs(y) < 2.0f && std::fabs(x - 3.0f) < 0.3f; });
+  ASSERT_EQ(s.solve(cost, 12, 0), Status::kOk);
+  EXPECT_EQ(s.r.map_cost[s.ctg.cell_of_point(s.r, 3.0, 0.0)], 254);
   // Passable, but the route goes round the 4 m wall's end rather than through its 0.6 m at a
   // factor of ~9: the robot's cost is at least the detour's, and the wall's cells cost more than
   // ground beside the wall's end.
-  EXPECT_LT(ctg.cost_at(r, 3.0, 0.0), kUnreachable);
-  EXPECT_GT(ctg.cost_at(r, 0.0, 0.0), std::hypot(3.0f, 2.0f) + std::hypot(9.0f, 2.0f) - 0.5f);
-  EXPECT_GT(ctg.cost_at(r, 3.0, 0.0), ctg.cost_at(r, 3.0, 2.6));
-  CostToGoal::release(&r);
+  EXPECT_LT(s.ctg.cost_at(s.r, 3.0, 0.0), kUnreachable);
+  EXPECT_GT(s.ctg.cost_at(s.r, 0.0, 0.0), std::hypot(3.0f, 2.0f) + std::hypot(9.0f, 2.0f) - 0.5f);
+  EXPECT_GT(s.ctg.cost_at(s.r, 3.0, 0.0), s.ctg.cost_at(s.r, 3.0, 2.6));
 }
 
 // The clearance: every traversable or unknown cell whose centre lies within inflate_m of a lethal
@@ -295,40 +309,34 @@ TEST(CostToGoal, ANearWallCanBeMadeDearInsteadOfUnknown) {
 // clearance_m costs at least clearance_cost; nothing else changes. Checked against a brute-force
 // search over every pair of cells, on a map of random walls.
 TEST(CostToGoal, CellsNearAWallAreInflatedAndCostAtLeastTheClearanceCost) {
-  map::PolarGeometry g;
-  Error err;
-  ASSERT_EQ(map::make_polar_geometry(map::PolarGeometryParams(), &g, &err), Status::kOk);
   CostToGoalParams p;
   p.inflate_m = 0.3f;
   p.clearance_m = 0.6f;
   p.clearance_cost = 96.0f;
-  static CostToGoal ctg;
-  ASSERT_EQ(ctg.init(g, p, &err), Status::kOk) << err.message;
-  CostToGoalResult r;
-  ASSERT_EQ(ctg.allocate(&r, &err), Status::kOk);
-  const int n = ctg.cell_count();
+  DefaultSolver s(p);
+  const int n = s.ctg.cell_count();
   std::vector<uint8_t> cost(n, 0);
   Rng rng(7);
   for (int c = 0; c < n; ++c) {
     const uint32_t u = rng.next_u32() % 100;
     cost[c] = u < 3 ? map::kCostLethal : (u < 50 ? map::kCostUnknown : static_cast<uint8_t>(1 + u % 150));
   }
-  ASSERT_EQ(ctg.solve(cost.data(), 0, 0, 40, 0, 1, &r, &err), Status::kOk) << err.message;
-  const int goal_cell = ctg.cell_of_point(r, 40, 0);
+  ASSERT_EQ(s.solve(cost, 40, 0), Status::kOk);
+  const int goal_cell = s.ctg.cell_of_point(s.r, 40, 0);
   int inflated = 0, raised = 0, checked = 0;
   for (int c = 0; c < n; ++c) {
-    const float cx = ctg.cell_dx_m(c), cy = ctg.cell_dy_m(c);
+    const float cx = s.ctg.cell_dx_m(c), cy = s.ctg.cell_dy_m(c);
     if (std::hypot(cx, cy) > 40.0f || c == goal_cell) continue;
     float nearest2 = 1e30f;
     for (int o = 0; o < n; ++o) {
       if (cost[o] != map::kCostLethal) continue;
-      const float dx = ctg.cell_dx_m(o) - cx, dy = ctg.cell_dy_m(o) - cy;
+      const float dx = s.ctg.cell_dx_m(o) - cx, dy = s.ctg.cell_dy_m(o) - cy;
       nearest2 = std::min(nearest2, dx * dx + dy * dy);
     }
     uint8_t want = cost[c];
     if (cost[c] != map::kCostLethal && nearest2 <= p.inflate_m * p.inflate_m) want = map::kCostLethal;
     else if (cost[c] != map::kCostLethal && nearest2 <= p.clearance_m * p.clearance_m && cost[c] < 96) want = 96;
-    ASSERT_EQ(r.map_cost[c], want) << "cell " << c << " at (" << cx << ", " << cy << ") map cost " << int(cost[c]);
+    ASSERT_EQ(s.r.map_cost[c], want) << "cell " << c << " at (" << cx << ", " << cy << ") map cost " << int(cost[c]);
     inflated += want == map::kCostLethal && cost[c] != map::kCostLethal;
     raised += want == 96 && cost[c] != 96;
     ++checked;
@@ -336,39 +344,29 @@ TEST(CostToGoal, CellsNearAWallAreInflatedAndCostAtLeastTheClearanceCost) {
   EXPECT_GT(inflated, 100);
   EXPECT_GT(raised, 100);
   EXPECT_GT(checked, 10000);
-  CostToGoal::release(&r);
 }
 
 // A wall with a gap narrower than the robot: inflated, the gap closes and the cost goes round the
 // wall's end; a gap wider than twice the inflation stays open.
 TEST(CostToGoal, InflationClosesAGapTooNarrowToPassAndLeavesAWideOneOpen) {
-  map::PolarGeometry g;
-  Error err;
-  ASSERT_EQ(map::make_polar_geometry(map::PolarGeometryParams(), &g, &err), Status::kOk);
   for (const float gap : {0.5f, 1.6f}) {
     CostToGoalParams p;
     p.inflate_m = 0.4f;
     p.clearance_m = 0.4f;
     p.clearance_cost = 1.0f;
-    CostToGoal ctg;
-    ASSERT_EQ(ctg.init(g, p, &err), Status::kOk) << err.message;
-    CostToGoalResult r;
-    ASSERT_EQ(ctg.allocate(&r, &err), Status::kOk);
-    std::vector<uint8_t> cost(ctg.cell_count(), 1);
-    for (int c = 0; c < ctg.cell_count(); ++c) {
-      const float x = ctg.cell_dx_m(c), y = ctg.cell_dy_m(c);
-      if (std::fabs(x - 6.0f) < 0.2f && std::fabs(y) < 4.0f && std::fabs(y) > gap / 2) cost[c] = map::kCostLethal;
-    }
-    ASSERT_EQ(ctg.solve(cost.data(), 0, 0, 9.0, 0, 1, &r, &err), Status::kOk) << err.message;
-    const float robot = ctg.cost_at(r, 0.0, 0.0);
+    DefaultSolver s(p);
+    const std::vector<uint8_t> cost = s.map_of(1, [gap](float x, float y) {
+      return std::fabs(x - 6.0f) < 0.2f && std::fabs(y) < 4.0f && std::fabs(y) > gap / 2;
+    });
+    ASSERT_EQ(s.solve(cost, 9.0, 0), Status::kOk);
+    const float robot = s.ctg.cost_at(s.r, 0.0, 0.0);
     if (gap < 0.8f) {
-      EXPECT_GE(ctg.cost_at(r, 6.0, 0.0), kUnreachable) << "the narrow gap is closed";
+      EXPECT_GE(s.ctg.cost_at(s.r, 6.0, 0.0), kUnreachable) << "the narrow gap is closed";
       EXPECT_GT(robot, std::hypot(6.0f, 4.0f) + std::hypot(3.0f, 4.0f) - 0.5f) << "round the wall's end";
     } else {
-      EXPECT_LT(ctg.cost_at(r, 6.0, 0.0), kUnreachable) << "the wide gap is open";
-      EXPECT_LT(robot, 9.0f * ctg.factor(1) + 0.5f) << "straight through it";
+      EXPECT_LT(s.ctg.cost_at(s.r, 6.0, 0.0), kUnreachable) << "the wide gap is open";
+      EXPECT_LT(robot, 9.0f * s.ctg.factor(1) + 0.5f) << "straight through it";
     }
-    CostToGoal::release(&r);
   }
 }
 
@@ -376,60 +374,41 @@ TEST(CostToGoal, InflationClosesAGapTooNarrowToPassAndLeavesAWideOneOpen) {
 // of them round a far goal must not cut the whole map off from it. Beyond far_lethal_from_m they
 // cost far_lethal_cost instead.
 TEST(CostToGoal, LethalGuessesRoundAFarGoalDoNotCutTheMapOff) {
-  map::PolarGeometry g;
-  Error err;
-  ASSERT_EQ(map::make_polar_geometry(map::PolarGeometryParams(), &g, &err), Status::kOk);
   for (int with = 0; with < 2; ++with) {
     CostToGoalParams p;
     if (with) p.far_lethal_from_m = 60.0f;
-    CostToGoal ctg;
-    ASSERT_EQ(ctg.init(g, p, &err), Status::kOk) << err.message;
-    CostToGoalResult r;
-    ASSERT_EQ(ctg.allocate(&r, &err), Status::kOk);
-    std::vector<uint8_t> cost(ctg.cell_count(), 0);
-    for (int c = 0; c < ctg.cell_count(); ++c) {
-      const float range = std::hypot(ctg.cell_dx_m(c), ctg.cell_dy_m(c));
-      if (range > 90.0f) cost[c] = map::kCostLethal;  // the trees on the horizon, goal among them
-    }
-    ASSERT_EQ(ctg.solve(cost.data(), 0, 0, 120, 0, 1, &r, &err), Status::kOk) << err.message;
+    DefaultSolver s(p);
+    // The trees on the horizon, the goal among them.
+    const std::vector<uint8_t> cost = s.map_of(0, [](float x, float y) { return std::hypot(x, y) > 90.0f; });
+    ASSERT_EQ(s.solve(cost, 120, 0), Status::kOk);
     if (with) {
-      EXPECT_LT(ctg.cost_at(r, 0.0, 0.0), kUnreachable);
-      EXPECT_GT(r.settled, ctg.cell_count() / 2);
+      EXPECT_LT(s.ctg.cost_at(s.r, 0.0, 0.0), kUnreachable);
+      EXPECT_GT(s.r.settled, s.ctg.cell_count() / 2);
       // Cheaper straight toward the goal than away from it.
-      EXPECT_LT(ctg.cost_at(r, 2.0, 0.0), ctg.cost_at(r, -2.0, 0.0));
+      EXPECT_LT(s.ctg.cost_at(s.r, 2.0, 0.0), s.ctg.cost_at(s.r, -2.0, 0.0));
     } else {
-      EXPECT_GE(ctg.cost_at(r, 0.0, 0.0), kUnreachable);
-      EXPECT_LT(r.settled, 10);
+      EXPECT_GE(s.ctg.cost_at(s.r, 0.0, 0.0), kUnreachable);
+      EXPECT_LT(s.r.settled, 10);
     }
-    CostToGoal::release(&r);
   }
 }
 
 // In a corridor 2.4 m wide the cost-to-goal is least on its centre line, not along either wall.
 TEST(CostToGoal, WithAClearanceTheCheapestWayDownACorridorIsItsMiddle) {
-  map::PolarGeometry g;
-  Error err;
-  ASSERT_EQ(map::make_polar_geometry(map::PolarGeometryParams(), &g, &err), Status::kOk);
   for (int with = 0; with < 2; ++with) {
     CostToGoalParams p;
     if (with) p.clearance_m = 0.6f, p.clearance_cost = 96.0f;
-    CostToGoal ctg;
-    ASSERT_EQ(ctg.init(g, p, &err), Status::kOk) << err.message;
-    CostToGoalResult r;
-    ASSERT_EQ(ctg.allocate(&r, &err), Status::kOk);
-    std::vector<uint8_t> cost(ctg.cell_count(), 1);
-    for (int c = 0; c < ctg.cell_count(); ++c) {
-      const float x = ctg.cell_dx_m(c), y = ctg.cell_dy_m(c);
-      if (x > 1.0f && x < 9.5f && std::fabs(y) > 1.2f && std::fabs(y) < 3.0f) cost[c] = map::kCostLethal;
-    }
-    ASSERT_EQ(ctg.solve(cost.data(), 0, 0, 9.0, 0, 1, &r, &err), Status::kOk) << err.message;
-    const float middle = ctg.cost_at(r, 5.0, 0.0), by_wall = ctg.cost_at(r, 5.0, 1.0);
+    DefaultSolver s(p);
+    const std::vector<uint8_t> cost = s.map_of(1, [](float x, float y) {
+      return x > 1.0f && x < 9.5f && std::fabs(y) > 1.2f && std::fabs(y) < 3.0f;
+    });
+    ASSERT_EQ(s.solve(cost, 9.0, 0), Status::kOk);
+    const float middle = s.ctg.cost_at(s.r, 5.0, 0.0), by_wall = s.ctg.cost_at(s.r, 5.0, 1.0);
     if (with) {
       EXPECT_GT(by_wall, middle + 0.5f) << "middle " << middle << " by the wall " << by_wall;
     } else {
       EXPECT_LT(by_wall, middle + 0.5f) << "middle " << middle << " by the wall " << by_wall;
     }
-    CostToGoal::release(&r);
   }
 }
 
