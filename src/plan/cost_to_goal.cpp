@@ -41,8 +41,8 @@ Status CostToGoal::init(const map::PolarGeometry& g, const CostToGoalParams& p, 
     return fail(err, Status::kInvalidArgument, "cost to goal: grid_reach_m = %g is outside [0, 50]", p.grid_reach_m);
   if (!(p.near_lethal_cost == 0.0f || (p.near_lethal_cost >= 1.0f && p.near_lethal_cost <= 254.0f)) ||
       !(p.clearance_cost == 0.0f || (p.clearance_cost >= 1.0f && p.clearance_cost <= 254.0f)) ||
-      !(p.clearance_m >= 0.0f && p.clearance_m <= 5.0f) || !(p.inflate_m >= 0.0f && p.inflate_m <= p.clearance_m) || !(p.far_lethal_from_m >= 0.0f) ||
-      !(p.far_lethal_cost >= 1.0f && p.far_lethal_cost <= 254.0f))
+      !(p.clearance_m >= 0.0f && p.clearance_m <= 5.0f) || !(p.inflate_m >= 0.0f && p.inflate_m <= p.clearance_m) ||
+      !(p.far_lethal_from_m >= 0.0f) || !(p.far_lethal_cost >= 1.0f && p.far_lethal_cost <= 254.0f))
     return fail(err, Status::kInvalidArgument,
                 "cost to goal: near_lethal_cost %g, clearance_cost %g or far_lethal_cost %g not in [1, 254] (0 "
                 "allowed for the first two), or inflate_m %g, clearance_m %g not 0 <= inflate_m <= clearance_m <= 5, "
@@ -144,38 +144,41 @@ void CostToGoal::release(CostToGoalResult* r) {
   r->cells = 0;
 }
 
-// Every traversable or unknown cell whose centre lies within clearance_m of a lethal cell's centre
-// costs at least clearance_cost: the robot is not a point, and a route that grazes a wall pulls
-// the short range into it. Lethal cells are read from the map as given, so a wall that the grid's
-// reach softens keeps its clearance.
-void CostToGoal::apply_clearance(const uint8_t* map_cost, uint8_t* out) const {
+// What a lethal cell of the map becomes in the copy the result keeps (cost_to_goal.h): dear
+// ground under the robot and far out, a wall in between.
+uint8_t CostToGoal::lethal_as(int cell) const {
+  if (cell < near_cells_) return p_.near_lethal_cost > 0 ? static_cast<uint8_t>(p_.near_lethal_cost) : map::kCostUnknown;
+  if (cell >= far_cells_from_) return static_cast<uint8_t>(p_.far_lethal_cost);
+  return map::kCostLethal;
+}
+
+// The walls' inflation and clearance (cost_to_goal.h). Each cell ends at the dearest of what the
+// lethal cells near it ask for, so the order of the sweep does not matter. Lethal cells are read
+// from the map as given, so a wall that the grid's reach softens keeps its inflation.
+void CostToGoal::inflate_walls(const uint8_t* map_cost, uint8_t* out) const {
   const uint8_t floor_cost = static_cast<uint8_t>(p_.clearance_cost);
   const float c2 = p_.clearance_m * p_.clearance_m, i2 = p_.inflate_m * p_.inflate_m;
-  const uint8_t near_lethal = p_.near_lethal_cost > 0 ? static_cast<uint8_t>(p_.near_lethal_cost) : map::kCostUnknown;
-  const uint8_t far_lethal = static_cast<uint8_t>(p_.far_lethal_cost);
   const double bin_rad = kTwoPi / bins_;
   for (int r = 0; r < clearance_rings_; ++r) {
     const double range = map::range_of_rho(geometry_, r + 0.5);
     int r_lo = r, r_hi = r;
     while (r_lo > 0 && range - map::range_of_rho(geometry_, r_lo - 0.5) <= p_.clearance_m) --r_lo;
     while (r_hi + 1 < rings_ && map::range_of_rho(geometry_, r_hi + 1.5) - range <= p_.clearance_m) ++r_hi;
-    for (int b = 0; b < bins_; ++b) {
-      const int c = r * bins_ + b;
-      if (map_cost[c] != map::kCostLethal) continue;
-      for (int r2 = r_lo; r2 <= r_hi; ++r2) {
-        // Bins whose centres can lie within the clearance: an arc of clearance_m at the nearer
-        // of the two rings (the whole ring near the centre).
-        const double rmin = std::min(range, map::range_of_rho(geometry_, r2 + 0.5));
-        const double reach = rmin > p_.clearance_m ? std::asin(p_.clearance_m / rmin) : kTwoPi;
-        const int span = std::min(bins_ / 2, static_cast<int>(std::ceil(reach / bin_rad)) + 1);
+    for (int r2 = r_lo; r2 <= r_hi; ++r2) {
+      // Bins whose centres can lie within the clearance: an arc of clearance_m at the nearer of
+      // the two rings (the whole ring near the centre).
+      const double rmin = std::min(range, map::range_of_rho(geometry_, r2 + 0.5));
+      const double reach = rmin > p_.clearance_m ? std::asin(p_.clearance_m / rmin) : kTwoPi;
+      const int span = std::min(bins_ / 2, static_cast<int>(std::ceil(reach / bin_rad)) + 1);
+      for (int b = 0; b < bins_; ++b) {
+        const int c = r * bins_ + b;
+        if (map_cost[c] != map::kCostLethal) continue;
         for (int d = -span; d <= span; ++d) {
           const int o = r2 * bins_ + ((b + d) % bins_ + bins_) % bins_;
           if (out[o] == map::kCostLethal) continue;
           const float dx = cx_[o] - cx_[c], dy = cy_[o] - cy_[c];
           const float d2 = dx * dx + dy * dy;
-          uint8_t want = 0;
-          if (d2 <= i2) want = o < near_cells_ ? near_lethal : (o >= far_cells_from_ ? far_lethal : map::kCostLethal);
-          else if (d2 <= c2) want = floor_cost;
+          const uint8_t want = d2 <= i2 ? lethal_as(o) : (d2 <= c2 ? floor_cost : map::kCostUnknown);
           if (want != map::kCostUnknown && (out[o] == map::kCostUnknown || out[o] < want)) out[o] = want;
         }
       }
@@ -262,18 +265,13 @@ Status CostToGoal::solve(const uint8_t* map_cost, double centre_x_m, double cent
   out->centre_y_m = centre_y_m;
   out->goal_x_m = goal_x_m;
   out->goal_y_m = goal_y_m;
-  const uint8_t near_lethal =
-      p_.near_lethal_cost > 0 ? static_cast<uint8_t>(p_.near_lethal_cost) : map::kCostUnknown;
-  const uint8_t far_lethal = static_cast<uint8_t>(p_.far_lethal_cost);
   for (int i = 0; i < n; ++i) {
-    out->map_cost[i] = map_cost[i];
-    if (map_cost[i] == map::kCostLethal && i < near_cells_) out->map_cost[i] = near_lethal;
-    if (map_cost[i] == map::kCostLethal && i >= far_cells_from_) out->map_cost[i] = far_lethal;
+    out->map_cost[i] = map_cost[i] == map::kCostLethal ? lethal_as(i) : map_cost[i];
     out->cost_m[i] = kUnreachable;
     pos_[i] = -1;
     done_[i] = 0;
   }
-  if (clearance_rings_ > 0) apply_clearance(map_cost, out->map_cost);
+  if (clearance_rings_ > 0) inflate_walls(map_cost, out->map_cost);
   heap_size_ = 0;
   const double gdx = goal_x_m - centre_x_m, gdy = goal_y_m - centre_y_m;
   const int goal_cell = map::cell_of_offset(tables_, static_cast<float>(gdx), static_cast<float>(gdy));

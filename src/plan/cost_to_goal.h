@@ -129,7 +129,8 @@ class CostToGoal {
   int cell_of_point(const CostToGoalResult& r, double x_m, double y_m) const;
 
  private:
-  void apply_clearance(const uint8_t* map_cost, uint8_t* out) const;
+  uint8_t lethal_as(int cell) const;
+  void inflate_walls(const uint8_t* map_cost, uint8_t* out) const;
   void heap_push_or_decrease(int cell, float key);
   int heap_pop();
   void sift_up(int pos);
