@@ -45,6 +45,8 @@ constexpr EkfField kEkfFields[] = {
     {"ekf_gate_chi2_1dof", &pose::PoseEkfParams::gate_chi2_1dof},
     {"ekf_gate_chi2_2dof", &pose::PoseEkfParams::gate_chi2_2dof},
     {"ekf_reject_timeout_s", &pose::PoseEkfParams::reject_timeout_s},
+    {"ekf_gps_jump_m", &pose::PoseEkfParams::gps_jump_m},
+    {"ekf_gps_jump_window_s", &pose::PoseEkfParams::gps_jump_window_s},
     {"ekf_initial_yaw_rad", &pose::PoseEkfParams::initial_yaw_rad},
     {"ekf_initial_yaw_sigma_rad", &pose::PoseEkfParams::initial_yaw_sigma_rad},
 };
@@ -192,6 +194,7 @@ void add_loop_config(const control::DrivingLoopParams& lp, const control::LoopDe
   out->add("alternate_heads", "%s", lp.alternate_heads ? "on" : "off");
   out->add("grab_timeout_us", "%llu", static_cast<unsigned long long>(lp.grab_timeout_us));
   out->add("camera_timeouts_for_fault", "%d", lp.camera_timeouts_for_fault);
+  out->add("carry_keeps_map", "%s", lp.carry_keeps_map ? "on" : "off");
   for (const EkfField& f : kEkfFields) out->add_double(f.key, lp.ekf.*f.field);
   out->add("head_count", "%d", dev.head_count);
   for (int i = 0; i < dev.head_count; ++i) out->add_calib(i, dev.calib[i]);
@@ -224,6 +227,7 @@ Status read_loop_extras(const char* t, size_t n, control::DrivingLoopParams* lp,
   if (config_value(t, n, "camera_timeouts_for_fault", v, sizeof v) &&
       !config_int(t, n, "camera_timeouts_for_fault", &lp->camera_timeouts_for_fault))
     return fail(err, Status::kBadFormat, "log config: camera_timeouts_for_fault is malformed");
+  if (config_value(t, n, "carry_keeps_map", v, sizeof v)) lp->carry_keeps_map = strcmp(v, "on") == 0;
   for (const EkfField& f : kEkfFields) {
     char w[64];
     if (config_value(t, n, f.key, w, sizeof w) && !config_double(t, n, f.key, &(lp->ekf.*f.field)))

@@ -324,6 +324,8 @@ void DrivingLoop::drain_sensors(uint64_t now_us, CycleReport* r) {
       const double dt_s = last_imu_us_ != 0 && imu.t_us > last_imu_us_ ? (imu.t_us - last_imu_us_) * 1e-6 : 0.01;
       const double gain = dt_s / p_.compass_tau_s;
       odo_.pull_heading(imu.yaw_rad, gain > 1 ? 1 : gain);
+      compass_yaw_rad_ = imu.yaw_rad;
+      have_compass_ = true;
     }
     last_imu_us_ = imu.t_us;
   }
@@ -339,26 +341,39 @@ void DrivingLoop::drain_sensors(uint64_t now_us, CycleReport* r) {
   }
   ekf_.predict_to(now_us);
   odo_.set_gyro_bias(ekf_.state()(pose::kGyroBias));
-  // A filter whose heading left the compass (after a carry the gyro cannot know of) restarts.
+  // A filter whose heading left the compass (after a carry the gyro cannot know of) is given the compass's.
   const double dyaw = std::remainder(ekf_.state()(pose::kYaw) - odo_.pose().yaw_rad, 2.0 * M_PI);
   if (std::fabs(dyaw) > kFilterHeadingResetRad) {
-    pose::PoseEkfParams ep = p_.ekf;
-    ep.initial_yaw_rad = odo_.pose().yaw_rad;
-    ep.initial_yaw_sigma_rad = kCompassInitSigmaRad;
-    Error e;
-    if (ekf_.init(ep, &e) == Status::kOk) LAGR_LOG_INFO("driving loop: pose filter heading off the compass by %.0f deg: restarted", dyaw * 57.2958);
+    ekf_.set_heading(odo_.pose().yaw_rad, kCompassInitSigmaRad);
+    LAGR_LOG_INFO("driving loop: pose filter heading off the compass by %.0f deg: set to the compass's", dyaw * 57.2958);
   }
 }
 
 void DrivingLoop::update_goal(CycleReport* r) {
-  r->pose_local = odo_.pose();
   r->pose_filter = ekf_.pose();
   if (ekf_started_ && ekf_.has_fix()) {
-    const double ox = ekf_.state()(pose::kX) - odo_.pose().x_m;
-    const double oy = ekf_.state()(pose::kY) - odo_.pose().y_m;
-    if (have_offset_ && std::hypot(ox - offset_x_m_, oy - offset_y_m_) > p_.carry_jump_m) r->carried = true;
+    const msg::Pose2D odo = odo_.pose();
+    const double ox = ekf_.state()(pose::kX) - odo.x_m;
+    const double oy = ekf_.state()(pose::kY) - odo.y_m;
+    const bool relocalised = ekf_.stats().relocalised != relocalised_seen_;
+    relocalised_seen_ = ekf_.stats().relocalised;
+    // The jump: the filter's own (its offset crept some way toward it before the filter was
+    // sure), or the offset's step.
+    const double jx = relocalised ? ekf_.last_jump_e_m() : ox - offset_x_m_;
+    const double jy = relocalised ? ekf_.last_jump_n_m() : oy - offset_y_m_;
+    if (have_offset_ && (relocalised || std::hypot(ox - offset_x_m_, oy - offset_y_m_) > p_.carry_jump_m)) {
+      r->carried = true;
+      r->carry_m = static_cast<float>(std::hypot(jx, jy));
+    }
     // Follow slowly enough that a carry shows as a jump, fast enough to track the filter.
-    if (!have_offset_ || r->carried) {
+    if (r->carried && p_.carry_keeps_map) {
+      // The robot moved by the jump in the world, so it moves by it in the odometry frame too, and
+      // the offset is what it was before. Its heading is the compass's (the carry turned it; the
+      // gyro was asleep).
+      odo_.set_pose(odo.x_m + jx, odo.y_m + jy, have_compass_ ? compass_yaw_rad_ : odo.yaw_rad);
+      offset_x_m_ = ox - jx;
+      offset_y_m_ = oy - jy;
+    } else if (!have_offset_ || r->carried) {
       offset_x_m_ = ox;
       offset_y_m_ = oy;
     } else {
@@ -367,6 +382,7 @@ void DrivingLoop::update_goal(CycleReport* r) {
     }
     have_offset_ = true;
   }
+  r->pose_local = odo_.pose();
   r->goal_x_m = goal_ltp_x_m_ - offset_x_m_;
   r->goal_y_m = goal_ltp_y_m_ - offset_y_m_;
   r->goal_distance_m = std::hypot(goal_ltp_x_m_ - ekf_.state()(pose::kX), goal_ltp_y_m_ - ekf_.state()(pose::kY));
@@ -398,18 +414,21 @@ Status DrivingLoop::step(CycleReport* r, Error* err) {
   drain_sensors(now, r);
   update_goal(r);
   if (r->carried) {
-    LAGR_LOG_INFO("driving loop: the robot moved %.1f m without its wheels (carried): clearing the local maps",
-                  std::hypot(r->pose_filter.x_m - r->pose_local.x_m, r->pose_filter.y_m - r->pose_local.y_m));
+    LAGR_LOG_INFO("driving loop: the robot moved %.1f m without its wheels (carried): %s", r->carry_m,
+                  p_.carry_keeps_map ? "moved it in the map, cleared the short-range grid"
+                                     : "clearing the local maps");
     grid_.clear();
     planner_.reset();
+    // A cost-to-goal solved before the carry was solved from the old place: dropped.
     if (p_.long_range && p_.threaded_long_range) {
-      // The worker resets its map before its next frame; what it solves until then is dropped.
-      reset_pending_ = true;
+      // The worker resets its map (if asked) before its next frame; what it solves until then is
+      // dropped.
+      reset_pending_ = !p_.carry_keeps_map;
       reset_pose_ = r->pose_local;
       ++epoch_;
       have_field_ = false;
     } else if (p_.long_range) {
-      long_range_.reset(r->pose_local);
+      if (!p_.carry_keeps_map) long_range_.reset(r->pose_local);
       have_field_ = false;
       pending_valid_ = false;
     }

@@ -8,8 +8,11 @@
 //   2. drain the sensors up to the pair's time into the pose filter (GPS, IMU, odometry) and the
 //      odometry frame (dead_reckoning.h, with the IMU's compass pulling its heading);
 //   3. the goal into the odometry frame through the filter: goal_local = goal_ltp - (filter -
-//      odometry) positions; a jump of that offset (the robot was carried) clears the short-range
-//      grid and the map;
+//      odometry) positions. A jump of that offset, or the filter relocalising from the GPS (see
+//      pose_ekf.h), means the robot was carried: the odometry frame's robot is moved by the jump
+//      (its heading set to the compass's), so the map stays where the world is and keeps what it
+//      learned; the short-range grid is cleared and a cost-to-goal solved before the carry is
+//      dropped (carry_keeps_map false: the map is cleared too);
 //   4. short range: the half-resolution obstacle detector into the grid, then the planner over
 //      the maneuvers against the grid and the newest published cost-to-goal (long range on) or
 //      the straight line to the goal (off);
@@ -84,6 +87,7 @@ struct DrivingLoopParams {
   float goal_radius_m = 1.0f;         // the loop stops when the filter puts it this close
   float compass_tau_s = 5.0f;         // the odometry heading's pull toward the IMU's compass
   float carry_jump_m = 2.5f;          // an offset jump this large in one cycle: the robot was carried
+  bool carry_keeps_map = true;        // a carry moves the robot in the map (false: clears the map)
   plan::TrajectorySetParams trajectories;
   plan::ObstacleGridParams grid;
   plan::ObstacleDetectorParams detector;
@@ -174,6 +178,7 @@ struct CycleReport {
   bool long_range_skipped = false;    // threaded: due, but the worker was busy (the governor)
   bool long_range_field = false;      // the planner steered by a cost-to-goal
   bool carried = false;
+  float carry_m = 0;  // carried: how far the filter says it jumped
   bool at_goal = false;
   plan::DetectorStats detector;
   LongRangeStageStats long_range;
@@ -284,8 +289,11 @@ class DrivingLoop {
   DeadReckoning odo_;
   bool odo_started_ = false;
   uint64_t last_imu_us_ = 0;
+  double compass_yaw_rad_ = 0;  // the IMU's last absolute heading
+  bool have_compass_ = false;
   double offset_x_m_ = 0, offset_y_m_ = 0;  // filter - odometry positions
   bool have_offset_ = false;
+  uint64_t relocalised_seen_ = 0;  // the filter's relocalisations already acted on
   plan::TrajectorySet trajectories_;
   plan::ObstacleGrid grid_;
   plan::ObstacleDetector detector_;

@@ -4,6 +4,7 @@
 #include "pose/pose_ekf.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 namespace lagr::pose {
@@ -20,6 +21,11 @@ constexpr double kPositionWalkM2PerS = 1e-4;       // a little process noise kee
 constexpr double kMaxWheelSpeedMps = 20.0;
 constexpr double kMaxGyroRadps = 35.0;
 constexpr double kYawFromTrackMinSigmas = 8.0;  // heading from fixes this many GPS sigmas apart
+constexpr double kAtRestMps = 0.02;             // both wheels slower: the robot stands
+constexpr int kMinJumpFixes = 4;                // the jump test needs at least this many
+// The jump's significance (2 dof, p = 0.01): the median and gps_jump_m keep false alarms rare.
+constexpr double kJumpChi2 = 9.21;
+constexpr double kJumpMaxYawSigmaRad = 0.5;  // the jump test waits for a heading this sure
 
 double wrap_pi(double a) {
   a = std::fmod(a + M_PI, 2 * M_PI);
@@ -62,6 +68,10 @@ Status read_pose_ekf_params(Config* cfg, PoseEkfParams* out, Error* err) {
   if ((s = cfg->get_double("pose.reject_timeout_s", d.reject_timeout_s, 0.01, 3600.0, &out->reject_timeout_s, err)) !=
       Status::kOk)
     return s;
+  if ((s = cfg->get_double("pose.gps_jump_m", d.gps_jump_m, 0.1, 1000.0, &out->gps_jump_m, err)) != Status::kOk) return s;
+  if ((s = cfg->get_double("pose.gps_jump_window_s", d.gps_jump_window_s, 0.5, 30.0, &out->gps_jump_window_s, err)) !=
+      Status::kOk)
+    return s;
   const bool lat = cfg->has("pose.origin_lat_deg"), lon = cfg->has("pose.origin_lon_deg");
   if (lat != lon) {
     return fail(err, Status::kInvalidArgument, "%s: [pose] needs both origin_lat_deg and origin_lon_deg", cfg->source());
@@ -84,6 +94,9 @@ Status PoseEkf::init(const PoseEkfParams& params, Error* err) {
     if (!positive(v)) return fail(err, Status::kInvalidArgument, "pose: noise, width and gate parameters must be > 0");
   }
   if (!std::isfinite(params.initial_yaw_rad)) return fail(err, Status::kInvalidArgument, "pose: initial yaw not finite");
+  if (!positive(params.gps_jump_window_s) || !positive(params.gps_jump_m)) {
+    return fail(err, Status::kInvalidArgument, "pose: gps_jump_window_s and gps_jump_m must be > 0");
+  }
   p_ = params;
   plane_ = LocalTangentPlane{};
   if (params.has_origin) {
@@ -100,6 +113,7 @@ Status PoseEkf::init(const PoseEkfParams& params, Error* err) {
   t_us_ = 0;
   started_ = has_fix_ = yaw_known_ = have_gyro_ = false;
   gyro_z_radps_ = wheel_yaw_rate_radps_ = 0;
+  jump_count_ = jump_first_ = 0;
   stats_ = PoseEkfStats{};
   return Status::kOk;
 }
@@ -213,6 +227,12 @@ Status PoseEkf::add_imu(const msg::ImuSample& imu, Error* err) {
   return Status::kOk;
 }
 
+void PoseEkf::set_heading(double yaw_rad, double sigma_rad) {
+  s_(kYaw) = wrap_pi(yaw_rad);
+  for (int i = 0; i < kStateDim; ++i) P_(kYaw, i) = P_(i, kYaw) = 0;
+  P_(kYaw, kYaw) = sigma_rad * sigma_rad;
+}
+
 Status PoseEkf::add_odometry(const msg::WheelOdometry& odo, Error* err) {
   const double l = odo.left_mps, r = odo.right_mps;
   if (!std::isfinite(l) || !std::isfinite(r) || std::fabs(l) > kMaxWheelSpeedMps || std::fabs(r) > kMaxWheelSpeedMps) {
@@ -226,8 +246,10 @@ Status PoseEkf::add_odometry(const msg::WheelOdometry& odo, Error* err) {
   H(kSpeed) = 1;
   Status s = update1(v_wheels - s_(kSpeed), H, p_.odo_speed_sigma_mps * p_.odo_speed_sigma_mps, &stats_.odo_speed,
                      kSpeed, err, "odometry speed");
-  if (have_gyro_ && s == Status::kOk) {
-    // The wheels' yaw rate measures gyro - bias (not trusted from a sample whose speed slipped).
+  if (have_gyro_ && s == Status::kOk && std::fabs(l) < kAtRestMps && std::fabs(r) < kAtRestMps) {
+    // At rest the wheels' yaw rate (zero) measures gyro - bias. Not while moving: a tyre 1% off
+    // or a wheel slipping in scrub makes it a steady false turn, which the filter would take for
+    // bias and turn its heading by.
     Row Hb = Row::Zero();
     Hb(kGyroBias) = -1;
     Error err2;
@@ -290,6 +312,11 @@ Status PoseEkf::add_gps(const msg::GpsFix& fix, Error* err) {
     SensorCounts& c = stats_.gps;
     bool forced = false;
     if (d2 > p_.gate_chi2_2dof) {
+      if (test_for_jump(fix.t_us, y, 0.5 * S.trace(), Eigen::Vector2d::Zero())) {
+        c.rejecting_since_us = 0;
+        ++c.fused;
+        return Status::kOk;
+      }
       if (reject_stands(&c)) {
         return fail(err, Status::kNoData, "pose: GPS fix rejected, %.1f m from the prediction at %.1f sigma", y.norm(),
                     std::sqrt(d2));
@@ -301,13 +328,20 @@ Status PoseEkf::add_gps(const msg::GpsFix& fix, Error* err) {
     }
     c.rejecting_since_us = 0;
     const Eigen::Matrix<double, kStateDim, 2> K = P_ * H.transpose() * S.inverse();
-    s_ += K * y;
+    const Col dx = K * y;
+    const double s2 = 0.5 * S.trace();
+    s_ += dx;
     s_(kYaw) = wrap_pi(s_(kYaw));
     const StateMatrix IKH = StateMatrix::Identity() - K * H;
     P_ = IKH * P_ * IKH.transpose() + (K * r) * K.transpose();
     P_ = 0.5 * (P_ + P_.transpose());
     ++c.fused;
-    if (forced) ++c.forced;
+    if (forced) {
+      ++c.forced;
+      jump_count_ = 0;  // the forced fix has moved the filter already
+    } else {
+      test_for_jump(fix.t_us, y, s2, Eigen::Vector2d(dx(kX), dx(kY)));
+    }
   }
   if (!yaw_known_ && !(fix.has_track && fix.has_speed)) {
     // No course from the receiver: take the heading of the track once the fixes have moved far
@@ -345,6 +379,56 @@ Status PoseEkf::add_gps(const msg::GpsFix& fix, Error* err) {
             &ignored, "GPS speed");
   }
   return Status::kOk;
+}
+
+bool PoseEkf::test_for_jump(uint64_t t_us, const Eigen::Vector2d& y, double s2, const Eigen::Vector2d& c) {
+  // While the heading is a guess, disagreement is the heading's, not a jump.
+  if (P_(kYaw, kYaw) > kJumpMaxYawSigmaRad * kJumpMaxYawSigmaRad) {
+    jump_count_ = 0;
+    return false;
+  }
+  const uint64_t window_us = static_cast<uint64_t>(p_.gps_jump_window_s * 1e6);
+  if (jump_count_ == kMaxJumpFixes) {  // a receiver faster than the ring: the oldest goes
+    jump_first_ = (jump_first_ + 1) % kMaxJumpFixes;
+    --jump_count_;
+  }
+  jump_[(jump_first_ + jump_count_) % kMaxJumpFixes] = JumpFix{t_us, y, c, s2};
+  ++jump_count_;
+  while (jump_count_ > 1 && jump_[jump_first_].t_us + window_us < t_us) {
+    jump_first_ = (jump_first_ + 1) % kMaxJumpFixes;
+    --jump_count_;
+  }
+  const uint64_t span_us = t_us - jump_[jump_first_].t_us;
+  if (jump_count_ < kMinJumpFixes || span_us < window_us * 4 / 5) return false;
+  // Oldest first: each innovation plus the corrections made since the oldest fix is what that fix
+  // said against the position the filter had then. The median of those, per axis, so that lone
+  // outliers (multipath) cannot add up to a jump: more than half the window must agree.
+  Eigen::Vector2d since = Eigen::Vector2d::Zero();
+  double s2_sum = 0;
+  for (int k = 0; k < jump_count_; ++k) {
+    const JumpFix& f = jump_[(jump_first_ + k) % kMaxJumpFixes];
+    jump_e_[k] = f.y(0) + since(0);
+    jump_n_[k] = f.y(1) + since(1);
+    since += f.c;
+    s2_sum += f.s2;
+  }
+  const int n = jump_count_;
+  std::nth_element(jump_e_, jump_e_ + n / 2, jump_e_ + n);
+  std::nth_element(jump_n_, jump_n_ + n / 2, jump_n_ + n);
+  const Eigen::Vector2d median(jump_e_[n / 2], jump_n_[n / 2]);
+  // Per axis, the innovations taken as independent; a median's variance is pi/2 a mean's.
+  const double median_var = 0.5 * M_PI * s2_sum / n / n;
+  if (median.norm() < p_.gps_jump_m || median.squaredNorm() / median_var < kJumpChi2) return false;
+  // Move to where the fixes put the robot: the median, less what the corrections already moved.
+  const Eigen::Vector2d move = median - since;
+  last_jump_ = median;
+  s_(kX) += move(0);
+  s_(kY) += move(1);
+  for (int i = 0; i < kStateDim; ++i) P_(kX, i) = P_(i, kX) = P_(kY, i) = P_(i, kY) = 0;
+  P_(kX, kX) = P_(kY, kY) = median_var;
+  jump_count_ = 0;
+  ++stats_.relocalised;
+  return true;
 }
 
 msg::Pose2D PoseEkf::pose() const {

@@ -5,8 +5,9 @@
 //   Prediction, in steps of at most 20 ms: the gyro's z rate minus the bias turns the yaw; the
 //   speed moves x, y along the mid-step heading; v and the bias are random walks (accel_noise_mps2,
 //   gyro_bias_walk_radps2). Before any IMU sample the wheels' yaw rate turns the yaw instead.
-//   Odometry: two scalar updates, speed (l + r) / 2 against v, and yaw rate (r - l) / track_width
-//   against gyro - bias (which makes the bias observable, at rest too).
+//   Odometry: speed (l + r) / 2 against v; at rest (both wheels under 2 cm/s) also the yaw rate
+//   (r - l) / track_width against gyro - bias, which makes the bias observable. Not while moving:
+//   a tyre a little off or a wheel slipping makes the wheels' yaw rate a steady false turn.
 //   GPS: the fix's ENU position (sigma gps_sigma_m x HDOP); when moving faster than
 //   gps_track_min_speed_mps, its speed against |v| and its course against yaw. The first course
 //   sets the yaw outright (until then yaw_known() is false and the yaw is the caller's guess); a
@@ -19,6 +20,16 @@
 // is believed again: its next rejected measurement inflates that state's variance by the
 // innovation squared and is fused. An odometry sample whose speed is rejected (slip) does not
 // update the yaw rate either.
+// Jumps: a robot carried (or towed, or slid) while the wheels did not turn leaves the filter
+// confident and wrong, and a small jump passes the gate, so the filter would absorb it over
+// minutes. So the innovations of the last gps_jump_window_s are kept, each taken back to the
+// position the filter had at the oldest of them (the GPS corrections since are added back); when
+// the window is full (at least 4 fixes spanning 80% of it) and their median (per axis, so more
+// than half the window must agree: lone outliers never add up to a jump) is at least gps_jump_m
+// and significant (chi-square at p = 0.01) the position is moved by it at once and counted
+// (stats().relocalised). The window is seconds, not fixes, so a faster
+// receiver averages more fixes and its false alarms stay as rare. Not while the heading is
+// a guess (sigma over 0.5 rad): then the disagreement is the heading's.
 //
 // Time is an input: every message carries t_us; the filter predicts to it. A message older than
 // the filter by up to kMaxLagUs is fused at the filter's time (its error is small at robot speeds);
@@ -54,6 +65,8 @@ struct PoseEkfParams {
   double gate_chi2_1dof = 10.83;           // p = 0.001
   double gate_chi2_2dof = 13.82;           // p = 0.001
   double reject_timeout_s = 2.0;           // longer than a slip burst, shorter than being lost
+  double gps_jump_window_s = 3.0;          // the jump test's window (6 fixes at 2 Hz)
+  double gps_jump_m = 2.5;                 // a mean disagreement this large moves the position
   double initial_yaw_rad = 0.0;            // the guess until a GPS course arrives
   double initial_yaw_sigma_rad = M_PI;
   bool has_origin = false;                 // else the first GPS fix is the origin
@@ -72,7 +85,10 @@ struct PoseEkfStats {
   uint64_t imu_samples = 0;
   uint64_t stale_refused = 0;
   uint64_t gps_no_fix = 0;
+  uint64_t relocalised = 0;  // position jumps taken from the GPS (a carry)
 };
+
+constexpr int kMaxJumpFixes = 64;  // the jump test's ring (3 s of a 20 Hz receiver)
 
 // Reads the [pose] keys (names as the fields above; origin_lat_deg/origin_lon_deg/origin_alt_m
 // set has_origin).
@@ -95,6 +111,9 @@ class PoseEkf {
   Status add_gps(const msg::GpsFix& fix, Error* err);
   // Predicts to now_us (call before reading the pose for a frame). Earlier times are ignored.
   void predict_to(uint64_t now_us);
+  // Sets the heading (sigma_rad) and forgets what it knew of it, keeping the position: for a
+  // caller that knows the heading went wrong (the filter's left the compass).
+  void set_heading(double yaw_rad, double sigma_rad);
 
   msg::Pose2D pose() const;
   const StateVector& state() const { return s_; }
@@ -103,6 +122,11 @@ class PoseEkf {
   bool yaw_known() const { return yaw_known_; }
   const LocalTangentPlane& plane() const { return plane_; }
   const PoseEkfStats& stats() const { return stats_; }
+  // The last relocalisation's jump (east, north m): where the fixes put the robot against where
+  // the filter had it before the jump test's window (so including what the filter had already
+  // taken of it).
+  double last_jump_e_m() const { return last_jump_(0); }
+  double last_jump_n_m() const { return last_jump_(1); }
   uint64_t t_us() const { return t_us_; }
 
  private:
@@ -118,6 +142,9 @@ class PoseEkf {
   // reject_timeout_s and must be fused (forced).
   bool reject_stands(SensorCounts* c);
   void joseph(const Eigen::Matrix<double, kStateDim, 1>& K, const Eigen::Matrix<double, 1, kStateDim>& H, double r);
+  // Records one fix's innovation y (variance s2 per axis) and the correction c it made; moves the
+  // position when the window's mean says the robot jumped. True when it did.
+  bool test_for_jump(uint64_t t_us, const Eigen::Vector2d& y, double s2, const Eigen::Vector2d& c);
 
   PoseEkfParams p_;
   StateVector s_ = StateVector::Zero();
@@ -131,6 +158,17 @@ class PoseEkf {
   double wheel_yaw_rate_radps_ = 0;
   double yaw_anchor_e_m_ = 0;  // the first fix, for a heading from the track when there is no course
   double yaw_anchor_n_m_ = 0;
+  // The jump test's window: a ring of the fixes of the last gps_jump_window_s, oldest at
+  // jump_first_.
+  struct JumpFix {
+    uint64_t t_us;
+    Eigen::Vector2d y, c;  // innovation, the correction it made
+    double s2;             // innovation variance per axis
+  };
+  JumpFix jump_[kMaxJumpFixes];
+  Eigen::Vector2d last_jump_ = Eigen::Vector2d::Zero();
+  int jump_count_ = 0, jump_first_ = 0;
+  double jump_e_[kMaxJumpFixes], jump_n_[kMaxJumpFixes];  // scratch for the medians
   LocalTangentPlane plane_;
   PoseEkfStats stats_;
 };

@@ -50,9 +50,32 @@ class FailingCamera : public platform::StereoCamera {
   uint64_t t_fail_us_;
 };
 
+// From shift_from_us on, moves every GPS fix shift_east_m east: to the loop, the robot was carried
+// that far with its wheels still.
+class ShiftingIo : public VehicleIo {
+ public:
+  explicit ShiftingIo(VehicleIo* inner) : inner_(inner) {}
+  Status poll(uint64_t now_us, SensorBatch* out, Error* err) override {
+    const Status s = inner_->poll(now_us, out, err);
+    if (shift_from_us != 0 && now_us >= shift_from_us)
+      for (int i = 0; i < out->gps_count; ++i)
+        out->gps[i].lon_deg += shift_east_m / (111320.0 * std::cos(out->gps[i].lat_deg * M_PI / 180));
+    return s;
+  }
+  Status send(const msg::WheelCommand& cmd, Error* err) override { return inner_->send(cmd, err); }
+  const char* name() const override { return "shifting"; }
+  uint64_t shift_from_us = 0;
+  double shift_east_m = 0;
+
+ private:
+  VehicleIo* inner_;
+};
+
 struct Rig {
   std::unique_ptr<sim::SimPlatform> sp{new sim::SimPlatform};
   std::unique_ptr<app::SimVehicleIo> io;
+  std::unique_ptr<ShiftingIo> shifting;
+  bool carry_keeps_map = true;
   std::unique_ptr<DrivingLoop> loop{new DrivingLoop};
   std::unique_ptr<FailingCamera> failing[2];
   SupervisorGate gate{loop_safety_params(true)};  // the drivers' safety supervisor has the last word
@@ -80,10 +103,12 @@ struct Rig {
       }
       dev.calib[i] = sp->head(i).calib();
     }
-    dev.io = io.get();
+    shifting.reset(new ShiftingIo(io.get()));
+    dev.io = shifting.get();
     dev.gate = &gate;
     DrivingLoopParams p;
     p.long_range = long_range;
+    p.carry_keeps_map = carry_keeps_map;
     return testing::init_loop_on_course(sp.get(), p, dev, nullptr, loop.get(), err);
   }
 };
@@ -109,6 +134,48 @@ TEST(DrivingLoop, AShortRunReachesACloseGoal) {
   EXPECT_EQ(st.interventions, 0);
   EXPECT_LT(st.goal_time_us * 1e-6, 20.0);
   EXPECT_GT(rig.loop->long_range_frames(), 5u);
+}
+
+// The GPS says the robot jumped 4 m west at t = 3 s (under the offset's 2.5 m a cycle only once the
+// filter takes it at once). Returns the cycles that reported a carry; *jump_m the local pose's
+// move in the carry's cycle, *carry_m what the loop said.
+int carries_after_a_shift(bool keeps_map, double* jump_m, float* carry_m) {
+  Rig rig;
+  rig.carry_keeps_map = keeps_map;
+  Error err;
+  EXPECT_EQ(rig.init(course_file(), true, 0, &err), Status::kOk) << err.message;
+  rig.shifting->shift_from_us = 3000000;
+  rig.shifting->shift_east_m = -4.0;
+  CycleReport r;
+  msg::Pose2D last;
+  int carries = 0;
+  *jump_m = 0;
+  for (int k = 0; k < 1000 && r.t_us < 10000000; ++k) {  // 10 s
+    EXPECT_EQ(rig.loop->step(&r, &err), Status::kOk) << err.message;
+    if (r.carried) {
+      ++carries;
+      *jump_m = std::hypot(r.pose_local.x_m - last.x_m, r.pose_local.y_m - last.y_m);
+      *carry_m = r.carry_m;
+    }
+    last = r.pose_local;
+  }
+  return carries;
+}
+
+TEST(DrivingLoop, ACarryMovesTheRobotInItsMapOnce) {
+  LAGR_SKIP_UNDER_EMULATION();
+  double jump = 0, jump_clearing = 0;
+  float carry = 0, carry_clearing = 0;
+  const int n = carries_after_a_shift(true, &jump, &carry);
+  const int n_clearing = carries_after_a_shift(false, &jump_clearing, &carry_clearing);
+  printf("GPS jumped 4 m: keeping the map, %d carry of %.1f m, the local pose moved %.2f m; clearing it, %d carry, "
+         "moved %.2f m\n",
+         n, carry, jump, n_clearing, jump_clearing);
+  EXPECT_EQ(n, 1);
+  EXPECT_NEAR(carry, 4.0, 1.0);
+  EXPECT_NEAR(jump, carry, 0.3);  // the robot moved in the odometry frame as in the world
+  EXPECT_EQ(n_clearing, 1);
+  EXPECT_LT(jump_clearing, 0.3);  // the odometry frame never jumps; the maps were cleared instead
 }
 
 uint64_t run_hash(const std::string& course, int cycles) {

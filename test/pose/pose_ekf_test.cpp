@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/rng.h"
 #include "test/pose/pose_sim.h"
 #include "test/support/alloc_counter.h"
 #include "test/support/test_util.h"
@@ -94,6 +95,7 @@ TEST(PoseEkf, TracksANominalDrive) {
   EXPECT_LT(r.rms_yaw_rad, 2.0 * M_PI / 180);
   EXPECT_LT(r.final_bias_error_radps, 0.003);
   EXPECT_EQ(r.stats.gps.forced, 0u);
+  EXPECT_EQ(r.stats.relocalised, 0u);  // 1.5 m white noise at 5 Hz is not a jump
 }
 
 TEST(PoseEkf, RidesOutAOneMinuteGpsDropout) {
@@ -111,6 +113,7 @@ TEST(PoseEkf, RidesOutAOneMinuteGpsDropout) {
   EXPECT_LT(r.rms_position_m, 0.5);
   EXPECT_LT(r.final_position_m, 1.0);
   EXPECT_LE(r.stats.gps.forced, 0u);
+  EXPECT_EQ(r.stats.relocalised, 0u);  // the dead-reckoned drift is under gps_jump_m
 }
 
 TEST(PoseEkf, RejectsGpsOutliers) {
@@ -126,6 +129,7 @@ TEST(PoseEkf, RejectsGpsOutliers) {
   // Measured at seed 13: rms 0.18 m, max 0.54 m.
   EXPECT_LT(r.rms_position_m, 0.4);
   EXPECT_LT(r.max_position_m, 1.2);
+  EXPECT_EQ(r.stats.relocalised, 0u);  // lone outliers, however far, do not move the position
 }
 
 TEST(PoseEkf, RejectsWheelSlipBursts) {
@@ -219,9 +223,12 @@ TEST(PoseEkf, BadInputChangesNothing) {
 
 TEST(PoseEkf, DoesNotLockItselfOutAfterAJump) {
   // The robot is carried 40 m while the filter is off: the GPS disagrees with every prediction.
+  // (The jump test is off here: this is the gate's own way back.)
   PoseEkf ekf;
   Error err;
-  ASSERT_EQ(ekf.init(PoseEkfParams{}, &err), Status::kOk);
+  PoseEkfParams params;
+  params.gps_jump_m = 1e6;
+  ASSERT_EQ(ekf.init(params, &err), Status::kOk);
   msg::GpsFix f;
   f.mode = 3;
   f.has_latlon = true;
@@ -243,6 +250,133 @@ TEST(PoseEkf, DoesNotLockItselfOutAfterAJump) {
   double e = 0, n = 0, u = 0;
   ekf.plane().to_enu(f.lat_deg, f.lon_deg, 0, &e, &n, &u);
   EXPECT_NEAR(ekf.pose().y_m, n, 1.0);
+}
+
+// A robot at rest, its heading from the compass, GPS at 2 Hz with 0.5 m of white noise and HDOP 1,
+// and at t = 60 s it is carried jump_m east without its wheels turning (as the safety operator
+// does).
+struct CarryResult {
+  uint64_t relocalised = 0;
+  double error_after_m = 0;   // |filter - truth| 5 s after the carry
+  double seconds_to_1m = -1;  // after the carry, until the filter is within 1 m of the truth
+};
+
+CarryResult carry(double jump_m, PoseEkfParams params, uint64_t seed) {
+  PoseEkf ekf;
+  Error err;
+  params.initial_yaw_sigma_rad = 0.1;  // from the compass, as the driving loop starts it
+  EXPECT_EQ(ekf.init(params, &err), Status::kOk);
+  Rng rng(seed);
+  msg::GpsFix f;
+  f.mode = 3;
+  f.has_latlon = true;
+  f.hdop = 1;
+  const double lat0 = 40.4433, lon0 = -79.9436;
+  const double m_per_deg_lon = 111320.0 * std::cos(lat0 * M_PI / 180);
+  CarryResult out;
+  double e0 = 0, n0 = 0, u0 = 0;
+  for (int i = 0; i < 2 * 120; ++i) {  // 120 s
+    const double t_s = 1.0 + 0.5 * i;
+    const double truth_e = t_s >= 60 ? jump_m : 0.0;
+    f.t_us = static_cast<uint64_t>(t_s * 1e6);
+    f.lat_deg = lat0 + 0.5 * rng.normal() / 111000.0;
+    f.lon_deg = lon0 + (truth_e + 0.5 * rng.normal()) / m_per_deg_lon;
+    msg::ImuSample imu;
+    imu.t_us = f.t_us;
+    EXPECT_EQ(ekf.add_imu(imu, &err), Status::kOk) << err.message;  // the gyro sees no turn
+    msg::WheelOdometry o;
+    o.t_us = f.t_us;
+    EXPECT_EQ(ekf.add_odometry(o, &err), Status::kOk) << err.message;  // the wheels never turn
+    ekf.add_gps(f, &err);
+    if (i == 0) ekf.plane().to_enu(lat0, lon0, 0, &e0, &n0, &u0);
+    const double error_m = std::hypot(ekf.pose().x_m - (e0 + truth_e), ekf.pose().y_m - n0);
+    if (t_s >= 60 && out.seconds_to_1m < 0 && error_m < 1.0) out.seconds_to_1m = t_s - 60;
+    if (std::fabs(t_s - 65) < 1e-9) out.error_after_m = error_m;
+  }
+  out.relocalised = ekf.stats().relocalised;
+  return out;
+}
+
+TEST(PoseEkf, TakesACarryAtOnceThatTheGateWouldAbsorbSlowly) {
+  const uint64_t seed = lagr::testing::test_seed(17);
+  SCOPED_TRACE(lagr::testing::seed_trace(seed));
+  PoseEkfParams without;
+  without.gps_jump_m = 1e6;
+  const CarryResult slow = carry(4.0, without, seed);
+  const CarryResult fast = carry(4.0, PoseEkfParams{}, seed);
+  printf("carried 4 m at rest: without the jump test %.2f m off after 5 s (within 1 m after %.1f s); with it "
+         "%.2f m off after 5 s (within 1 m after %.1f s), %llu relocalisation\n",
+         slow.error_after_m, slow.seconds_to_1m, fast.error_after_m, fast.seconds_to_1m,
+         static_cast<unsigned long long>(fast.relocalised));
+  // A 4 m jump is 2 sigma of one fix: the gate passes it, and a filter sure of a robot at rest
+  // takes a sliver of each fix.
+  EXPECT_EQ(slow.relocalised, 0u);
+  EXPECT_GT(slow.error_after_m, 2.5);
+  EXPECT_GT(slow.seconds_to_1m, 10.0);
+  // The window is 3 s: the filter moves within it, and once.
+  EXPECT_EQ(fast.relocalised, 1u);
+  EXPECT_GE(fast.seconds_to_1m, 0.0);
+  EXPECT_LE(fast.seconds_to_1m, 3.5);
+  EXPECT_LT(fast.error_after_m, 1.0);
+  // Under gps_jump_m nothing moves at once.
+  EXPECT_EQ(carry(1.5, PoseEkfParams{}, seed).relocalised, 0u);
+}
+
+// Driving east at 1 m/s without a stop (too slow for the receiver's course to count), a gyro
+// bias of gyro_bias_radps, the left wheel reading wheel_error long (a tyre a little off, or in
+// scrub). Returns the worst heading error over the last minute of three. (The IMU's orientation
+// rides along; the filter does not fuse it.)
+double worst_heading_error(const PoseEkfParams& params, double gyro_bias_radps, double wheel_error, uint64_t seed) {
+  PoseEkf ekf;
+  Error err;
+  PoseEkfParams p = params;
+  p.initial_yaw_sigma_rad = 0.1;
+  EXPECT_EQ(ekf.init(p, &err), Status::kOk);
+  Rng rng(seed);
+  const double lat0 = 40.4433, lon0 = -79.9436;
+  const double m_per_deg_lon = 111320.0 * std::cos(lat0 * M_PI / 180);
+  const double compass_bias_rad = 3.0 * M_PI / 180;
+  double worst = 0;
+  for (int k = 0; k < 180 * 100; ++k) {  // 180 s at 100 Hz
+    const double t_s = 1.0 + 0.01 * k;
+    const uint64_t t_us = static_cast<uint64_t>(t_s * 1e6 + 0.5);
+    msg::ImuSample imu;
+    imu.t_us = t_us;
+    imu.gyro_radps[2] = static_cast<float>(gyro_bias_radps + 0.003 * rng.normal());
+    imu.has_orientation = true;
+    imu.yaw_rad = static_cast<float>(compass_bias_rad + 0.01 * rng.normal());
+    ekf.add_imu(imu, &err);
+    msg::WheelOdometry o;
+    o.t_us = t_us;
+    o.left_mps = static_cast<float>(1.0 + wheel_error);
+    o.right_mps = 1.0f;
+    ekf.add_odometry(o, &err);
+    if (k % 50 == 0) {
+      msg::GpsFix f;
+      f.t_us = t_us;
+      f.mode = 3;
+      f.has_latlon = true;
+      f.hdop = 1;
+      f.lat_deg = lat0 + 0.5 * rng.normal() / 111000.0;
+      f.lon_deg = lon0 + (t_s + 0.5 * rng.normal()) / m_per_deg_lon;
+      f.has_speed = f.has_track = true;
+      f.speed_mps = 1.0f;
+      f.track_deg = 90.0f;
+      ekf.add_gps(f, &err);
+    }
+    if (t_s > 120) worst = std::fmax(worst, std::fabs(wrap(ekf.pose().yaw_rad)));
+  }
+  return worst;
+}
+
+TEST(PoseEkf, WheelsThatDisagreeDoNotTurnTheHeading) {
+  // A filter that took the moving wheels' yaw rate for the gyro's bias turned 117 deg in 3 minutes
+  // on a 3% tyre error: the wheels' rate is fused only at rest now.
+  const uint64_t seed = lagr::testing::test_seed(18);
+  SCOPED_TRACE(lagr::testing::seed_trace(seed));
+  const double worst = worst_heading_error(PoseEkfParams{}, 0.0, 0.03, seed);
+  printf("3%% wheel error, 120-180 s: worst heading error %.1f deg\n", worst * 180 / M_PI);
+  EXPECT_LT(worst, 3.0 * M_PI / 180);
 }
 
 TEST(PoseEkf, MakesNoHeapAllocation) {
