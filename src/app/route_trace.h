@@ -1,8 +1,9 @@
 // `lagr run --trace 1`: after each long-range frame, where the cost-to-goal sends the robot. From
-// the robot it walks down the field in 0.5 m steps (the least of 32 points round it) and prints
-// a waypoint every 3 m, with the cells Dijkstra settled and the cost at the robot:
+// the robot it walks down the field in 0.5 m steps (CostToGoal::walk_route) and prints a waypoint
+// every 3 m, with the cells Dijkstra settled and the cost at the robot:
 //   route t=T settled=N cost=C (x,y:c) (x,y:c) ... [stuck | cut_off]
-// cut_off: the robot's own cell has no route (the planner then steers by the straight line).
+// stuck: the walk ended where the cost stops falling short of the goal; cut_off: the robot's own
+// cell has no route (the planner then steers by the straight line).
 // It reads the loop's published field only; no heap.
 #pragma once
 

@@ -44,7 +44,10 @@ Status LongRangeStage::init(const StereoCalib* calibs, int heads, const map::Pol
   return Status::kOk;
 }
 
-void LongRangeStage::reset(const msg::Pose2D& pose) { map_.reset(pose.x_m, pose.y_m); }
+void LongRangeStage::reset(const msg::Pose2D& pose) {
+  map_.reset(pose.x_m, pose.y_m);
+  route_count_ = 0;
+}
 
 Status LongRangeStage::process(int head, ConstImageU8 left, ConstImageU8 right, const msg::Pose2D& pose,
                                double goal_x_m, double goal_y_m, uint64_t now_us, plan::CostToGoalResult* out,
@@ -115,9 +118,11 @@ Status LongRangeStage::process(int head, ConstImageU8 left, ConstImageU8 right, 
   map_.cost_grid(now_us, cost_grid_);
   const double t4 = now_ms();
 
-  // 5. Cost-to-goal.
+  // 5. Cost-to-goal, favouring the last route; then this one's route from the robot.
+  ctg_.favour(map_.centre_x_m(), map_.centre_y_m(), route_, route_count_);
   rs = ctg_.solve(cost_grid_, map_.centre_x_m(), map_.centre_y_m(), goal_x_m, goal_y_m, now_us, out, err);
   s.settled = out->settled;
+  route_count_ = rs == Status::kOk ? ctg_.walk_route(*out, pose.x_m, pose.y_m, 0.5, route_, kMaxRoutePoints, nullptr) : 0;
   const double t5 = now_ms();
   s.stereo_ms = t1 - t0;
   s.supervisor_ms = t2 - t1;

@@ -47,6 +47,11 @@ constexpr float kClearanceCost = 96.0f;
 // classifier's, and a ring of "trees" round the goal 100 m off otherwise left the whole map
 // without a route (Dijkstra settled 4-30 cells; measured on wooded-path at x = 36-44 m).
 constexpr float kFarLethalFromM = 60.0f;
+// The last frame's route (its first 60 m) is 15% cheaper in the next solve: at wooded-path's trail
+// mouth two detours round the scrub's ends within 1% of each other took turns for 30 s, and the
+// robot turned back and forth between them until the operator carried it.
+constexpr float kRouteDiscount = 0.15f;
+constexpr int kMaxRoutePoints = 120;  // at 0.5 m
 
 inline plan::CostToGoalParams far_map_cost_to_goal_params() {
   plan::CostToGoalParams p;
@@ -57,6 +62,7 @@ inline plan::CostToGoalParams far_map_cost_to_goal_params() {
   p.clearance_m = kClearanceM;
   p.clearance_cost = kClearanceCost;
   p.far_lethal_from_m = kFarLethalFromM;
+  p.route_discount = kRouteDiscount;
   return p;
 }
 
@@ -100,7 +106,7 @@ class LongRangeStage {
               const LongRangeStageParams& params, FarFieldClassifier* classifier, Error* err);
   void set_cpu_clock(CpuMsFn fn) { cpu_ms_ = fn; }
 
-  // Resets the map around a pose (start, or after the robot was carried).
+  // Resets the map around a pose (start, or after the robot was carried), and forgets the route.
   void reset(const msg::Pose2D& pose_local);
 
   // One frame of `head`. out: allocated by cost_to_goal().allocate().
@@ -140,6 +146,8 @@ class LongRangeStage {
   map::StereoPoint stereo_points_[kMaxWindows];
   map::EnergyPoint* far_points_ = nullptr;
   plan::GroundEstimate ground_;
+  plan::RoutePoint route_[kMaxRoutePoints];  // the last solve's route from the robot, favoured by the next
+  int route_count_ = 0;
   CpuMsFn cpu_ms_ = nullptr;
   bool ready_ = false;
 };

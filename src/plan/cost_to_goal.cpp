@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 
 #include "map/cost_model.h"
@@ -24,6 +25,7 @@ CostToGoal::~CostToGoal() {
   std::free(pos_);
   std::free(key_);
   std::free(done_);
+  std::free(favoured_);
 }
 
 Status CostToGoal::init(const map::PolarGeometry& g, const CostToGoalParams& p, Error* err) {
@@ -42,13 +44,14 @@ Status CostToGoal::init(const map::PolarGeometry& g, const CostToGoalParams& p, 
   if (!(p.near_lethal_cost == 0.0f || (p.near_lethal_cost >= 1.0f && p.near_lethal_cost <= 254.0f)) ||
       !(p.clearance_cost == 0.0f || (p.clearance_cost >= 1.0f && p.clearance_cost <= 254.0f)) ||
       !(p.clearance_m >= 0.0f && p.clearance_m <= 5.0f) || !(p.inflate_m >= 0.0f && p.inflate_m <= p.clearance_m) ||
-      !(p.far_lethal_from_m >= 0.0f) || !(p.far_lethal_cost >= 1.0f && p.far_lethal_cost <= 254.0f))
+      !(p.far_lethal_from_m >= 0.0f) || !(p.far_lethal_cost >= 1.0f && p.far_lethal_cost <= 254.0f) ||
+      !(p.route_discount >= 0.0f && p.route_discount <= 0.5f))
     return fail(err, Status::kInvalidArgument,
                 "cost to goal: near_lethal_cost %g, clearance_cost %g or far_lethal_cost %g not in [1, 254] (0 "
                 "allowed for the first two), or inflate_m %g, clearance_m %g not 0 <= inflate_m <= clearance_m <= 5, "
-                "or far_lethal_from_m %g < 0",
+                "or far_lethal_from_m %g < 0, or route_discount %g not in [0, 0.5]",
                 p.near_lethal_cost, p.clearance_cost, p.far_lethal_cost, p.inflate_m, p.clearance_m,
-                p.far_lethal_from_m);
+                p.far_lethal_from_m, p.route_discount);
   Status s = map::build_polar_tables(g, &tables_, err);
   if (s != Status::kOk) return s;
   p_ = p;
@@ -64,7 +67,8 @@ Status CostToGoal::init(const map::PolarGeometry& g, const CostToGoalParams& p, 
   pos_ = static_cast<int32_t*>(std::malloc(n * sizeof(int32_t)));
   key_ = static_cast<float*>(std::malloc(n * sizeof(float)));
   done_ = static_cast<uint8_t*>(std::malloc(n));
-  if (!cx_ || !cy_ || !nbr_ || !nbr_d_ || !heap_ || !pos_ || !key_ || !done_)
+  favoured_ = static_cast<uint8_t*>(std::calloc(n, 1));
+  if (!cx_ || !cy_ || !nbr_ || !nbr_d_ || !heap_ || !pos_ || !key_ || !done_ || !favoured_)
     return fail(err, Status::kOutOfMemory, "cost to goal: cannot allocate the graph of %zu cells", n);
   int near_rings = 0;
   while (near_rings < rings_ && map::range_of_rho(g, near_rings + 1) <= p.grid_reach_m) ++near_rings;
@@ -307,6 +311,7 @@ Status CostToGoal::solve(const uint8_t* map_cost, double centre_x_m, double cent
     ++settled;
     const float fc = factor(out->map_cost[c]);
     const float enter_c = entry_m(out->map_cost[c]);  // the robot goes from o into c
+    const bool fav_c = favoured_[c] != 0;
     const int32_t* nb = nbr_ + static_cast<size_t>(c) * kCellNeighbours;
     const float* nd = nbr_d_ + static_cast<size_t>(c) * kCellNeighbours;
     for (int j = 0; j < kCellNeighbours; ++j) {
@@ -314,11 +319,56 @@ Status CostToGoal::solve(const uint8_t* map_cost, double centre_x_m, double cent
       if (o < 0 || done_[o]) continue;
       const float fo = factor(out->map_cost[o]);
       if (fo <= 0) continue;
-      heap_push_or_decrease(o, kc + nd[j] * 0.5f * (fc + fo) + enter_c);
+      const float along = fav_c && favoured_[o] ? 1.0f - p_.route_discount : 1.0f;
+      heap_push_or_decrease(o, kc + nd[j] * 0.5f * (fc + fo) * along + enter_c);
     }
+  }
+  if (any_favoured_) {
+    std::memset(favoured_, 0, static_cast<size_t>(n));
+    any_favoured_ = false;
   }
   out->settled = settled;
   return Status::kOk;
+}
+
+int CostToGoal::walk_route(const CostToGoalResult& r, double x_m, double y_m, double step_m, RoutePoint* out,
+                           int max_points, bool* stuck) const {
+  constexpr int kDirections = 32;
+  if (stuck != nullptr) *stuck = false;
+  float here = cost_at(r, x_m, y_m);
+  if (here >= kUnreachable || !(step_m > 0)) return 0;
+  int n = 0;
+  while (n < max_points) {
+    double bx = x_m, by = y_m;
+    float best = here;
+    for (int a = 0; a < kDirections; ++a) {
+      const double th = a * 2 * M_PI / kDirections;
+      const double nx = x_m + step_m * std::cos(th), ny = y_m + step_m * std::sin(th);
+      const float c = cost_at(r, nx, ny);
+      if (c < best) best = c, bx = nx, by = ny;
+    }
+    if (best >= here) {
+      if (stuck != nullptr) *stuck = std::hypot(r.goal_x_m - x_m, r.goal_y_m - y_m) > step_m;
+      break;
+    }
+    x_m = bx, y_m = by, here = best;
+    out[n++] = {static_cast<float>(x_m), static_cast<float>(y_m), here};
+  }
+  return n;
+}
+
+void CostToGoal::favour(double centre_x_m, double centre_y_m, const RoutePoint* points, int n) {
+  if (favoured_ == nullptr || p_.route_discount <= 0) return;
+  for (int i = 0; i < n; ++i) {
+    const int c = map::cell_of_offset(tables_, static_cast<float>(points[i].x_m - centre_x_m),
+                                      static_cast<float>(points[i].y_m - centre_y_m));
+    if (c < 0) continue;
+    favoured_[c] = 1;
+    const int32_t* nb = neighbours(c);
+    for (int j = 0; j < kCellNeighbours; ++j)
+      if (nb[j] >= 0) favoured_[nb[j]] = 1;
+    any_favoured_ = true;
+  }
 }
 
 float CostToGoal::cost_at(const CostToGoalResult& r, double x_m, double y_m) const {

@@ -34,6 +34,12 @@
 // rings whose cells are closer together than clearance_m need it; the map's own lethal cells are
 // the sources, so a wall the grid's reach softens keeps its inflation.
 //
+// Hysteresis. Two routes of nearly equal cost (round either end of a wall) make the field's
+// gradient flip from frame to frame as a few cells change, and the robot turns back and forth
+// between them. favour() marks the cells along the last route (walk_route) and their neighbours
+// for the next solve, where an edge between two marked cells costs (1 - route_discount) of its
+// price: the last choice stands until another is route_discount cheaper.
+//
 // Sources. A goal on the map seeds its cell with the goal's distance from the cell centre. A goal
 // beyond the map's outer edge is reached past the edge by a straight line (the paper's planner):
 // every outer-ring cell is seeded with its centre's straight-line distance to the goal times
@@ -70,6 +76,12 @@ struct CostToGoalParams {
   float inflate_m = 0.0f;        // cells whose centre is this close to a lethal cell's are lethal too
   float clearance_m = 0.0f;      // cells whose centre is this close to a lethal cell's...
   float clearance_cost = 0.0f;   // ...cost at least this much (0: no clearance)
+  float route_discount = 0.0f;   // the favoured route's edges cost this much less (0..0.5)
+};
+
+// A point of a route down the cost-to-goal (map frame) and the cost there.
+struct RoutePoint {
+  float x_m, y_m, cost_m;
 };
 
 constexpr float kUnreachable = 3.0e38f;
@@ -110,6 +122,15 @@ class CostToGoal {
 
   // See the header: the cost-to-goal of a map-frame point, or kUnreachable (off the map, lethal).
   float cost_at(const CostToGoalResult& r, double x_m, double y_m) const;
+  // Walks down the field from (x, y) in step_m steps (to the least of 32 points round), until the
+  // cost stops falling or max_points are written to out. Returns the points written; *stuck
+  // (optional) is set when it stopped where the cost does not fall and the goal is not within a step.
+  // A point with no route writes nothing.
+  int walk_route(const CostToGoalResult& r, double x_m, double y_m, double step_m, RoutePoint* out, int max_points,
+                 bool* stuck) const;
+  // Marks the cells of the points (and their neighbours), on a map centred at (cx, cy), as the
+  // favoured route of the next solve() (route_discount). The marks last for one solve.
+  void favour(double centre_x_m, double centre_y_m, const RoutePoint* points, int n);
   // Traversal factor of a map cost (0: impassable, a lethal cell when lethal_penalty_m is 0).
   float factor(uint8_t cost) const;
   // What entering a cell of this cost adds (lethal_penalty_m for a lethal cell, else 0).
@@ -150,6 +171,8 @@ class CostToGoal {
   int32_t* pos_ = nullptr;  // position of a cell in heap_, -1 when not in it
   float* key_ = nullptr;
   uint8_t* done_ = nullptr;
+  uint8_t* favoured_ = nullptr;  // [cells]: on the route favoured by the next solve
+  bool any_favoured_ = false;
   int heap_size_ = 0;
   int clearance_rings_ = 0;      // rings whose cells are small enough to need a clearance
   int far_cells_from_ = 0;       // the first cell of the rings beyond far_lethal_from_m (cell_count(): none)

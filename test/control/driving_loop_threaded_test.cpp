@@ -226,8 +226,8 @@ TEST(DrivingLoopThreaded, StopJoinsTheWorkerBusyOrIdleAndTwice) {
 }
 
 // A carry (the filter jumps 11 m north, the wheels did not move): the field in use is dropped at
-// once, the worker resets its map with the next frame, and its results steer the planner again.
-TEST(DrivingLoopThreaded, ACarryDropsTheFieldAndTheWorkerStartsAfresh) {
+// once (it was solved from the old place), and the worker's next results steer the planner again.
+TEST(DrivingLoopThreaded, ACarryDropsTheFieldAndTheWorkersNextResultsSteer) {
   LAGR_SKIP_UNDER_EMULATION();
   Rig rig;
   Error err;

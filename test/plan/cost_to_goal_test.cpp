@@ -412,6 +412,58 @@ TEST(CostToGoal, WithAClearanceTheCheapestWayDownACorridorIsItsMiddle) {
   }
 }
 
+// The route's side of a wall across x = 5: the y where it crosses x = 5 (0 if it never does).
+float side_at_the_wall(const RoutePoint* route, int n) {
+  for (int i = 0; i < n; ++i)
+    if (route[i].x_m >= 5.0f) return route[i].y_m;
+  return 0;
+}
+
+// A wall across x = 5 from y = y_from to y_to, the goal at (10, 0): the route from the robot.
+int route_round(DefaultSolver* s, float y_from, float y_to, RoutePoint* route, int max_points) {
+  const std::vector<uint8_t> cost = s->map_of(1, [&](float x, float y) {
+    return std::fabs(x - 5.0f) < 0.3f && y > y_from && y < y_to;
+  });
+  s->solve(cost, 10, 0);
+  bool stuck = true;
+  const int n = s->ctg.walk_route(s->r, 0, 0, 0.5, route, max_points, &stuck);
+  EXPECT_FALSE(stuck);
+  EXPECT_GT(n, 0);
+  if (n > 0) {
+    EXPECT_LT(std::hypot(route[n - 1].x_m - 10.0f, route[n - 1].y_m), 0.6f);  // it ends at the goal
+  }
+  for (int i = 1; i < n; ++i) EXPECT_LT(route[i].cost_m, route[i - 1].cost_m);  // downhill all the way
+  return n;
+}
+
+TEST(CostToGoal, TheLastRouteStandsUntilAnotherIsClearlyCheaper) {
+  CostToGoalParams p;
+  p.route_discount = 0.15f;
+  DefaultSolver s(p);
+  RoutePoint north[256], route[256];
+  // The wall's south end 0.5 m nearer the line: south is the cheaper way, by about 3%.
+  const int n_south = route_round(&s, -3.5f, 4.0f, route, 256);
+  EXPECT_LT(side_at_the_wall(route, n_south), -3.0f);
+  // Had the robot been going north (the same wall's mirror image), it keeps going north...
+  const int n_north = route_round(&s, -4.0f, 3.5f, north, 256);
+  EXPECT_GT(side_at_the_wall(north, n_north), 3.0f);
+  s.ctg.favour(0, 0, north, n_north);
+  int n = route_round(&s, -3.5f, 4.0f, route, 256);
+  EXPECT_GT(side_at_the_wall(route, n), 3.0f) << "a 3% cheaper way took the robot off its route";
+  // ...for one solve only: the marks are spent.
+  n = route_round(&s, -3.5f, 4.0f, route, 256);
+  EXPECT_LT(side_at_the_wall(route, n), -3.0f);
+  // A way much cheaper (north round a wall 6 m long, south round 1.5 m) wins over the favoured one.
+  s.ctg.favour(0, 0, north, n_north);
+  n = route_round(&s, -1.5f, 6.0f, route, 256);
+  EXPECT_LT(side_at_the_wall(route, n), -1.0f);
+  // Without a discount the favour changes nothing.
+  DefaultSolver plain(CostToGoalParams{});
+  plain.ctg.favour(0, 0, north, n_north);
+  n = route_round(&plain, -3.5f, 4.0f, route, 256);
+  EXPECT_LT(side_at_the_wall(route, n), -3.0f);
+}
+
 TEST(CostToGoal, ClearanceAndNearWallCostsOutOfRangeAreRefused) {
   map::PolarGeometry g;
   Error err;
@@ -434,6 +486,10 @@ TEST(CostToGoal, ClearanceAndNearWallCostsOutOfRangeAreRefused) {
   p = CostToGoalParams();
   p.far_lethal_cost = 255.0f;
   EXPECT_EQ(ctg.init(g, p, &err), Status::kInvalidArgument);
+  p = CostToGoalParams();
+  p.route_discount = 0.6f;
+  EXPECT_EQ(ctg.init(g, p, &err), Status::kInvalidArgument);
+  EXPECT_NE(std::strstr(err.message, "route_discount"), nullptr) << err.message;
 }
 
 TEST(CostToGoal, BadInputIsRefused) {
