@@ -135,6 +135,7 @@ void DrivingLoop::run_job(bool publish) {
   const LongRangeJob& j = job_;
   long_range_.set_cpu_clock(j.cpu_ms);
   if (j.reset) long_range_.reset(j.reset_pose);
+  long_range_.set_near_points(j.near_points, j.near_count);
   PublishedField& out = field_.back();
   LongRangeReport& rep = reports_.back();
   rep = LongRangeReport();
@@ -254,6 +255,7 @@ void DrivingLoop::hand_to_worker(int head, const platform::StereoFrame& frame, u
   job_.epoch = epoch_;
   job_.reset = reset_pending_;
   job_.reset_pose = reset_pose_;
+  job_.near_count = grid_to_map_points(grid_, r->pose_local, now_us, p_.grid_to_map, job_.near_points, kMaxGridMapPoints);
   job_.cpu_ms = cpu_ms_;
   reset_pending_ = false;
   job_.frame = ++long_range_frames_;
@@ -466,6 +468,8 @@ Status DrivingLoop::step(CycleReport* r, Error* err) {
         pending_valid_ = false;
       }
       Error lerr;
+      const int near = grid_to_map_points(grid_, r->pose_local, now, p_.grid_to_map, near_points_, kMaxGridMapPoints);
+      long_range_.set_near_points(near_points_, near);
       const Status ls = long_range_.process(head, frame.left, frame.right, r->pose_local, r->goal_x_m, r->goal_y_m,
                                             now, &field_.back().result, &r->long_range, &lerr);
       if (ls == Status::kOk) {

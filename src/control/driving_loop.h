@@ -16,7 +16,8 @@
 //   4. short range: the half-resolution obstacle detector into the grid, then the planner over
 //      the maneuvers against the grid and the newest published cost-to-goal (long range on) or
 //      the straight line to the goal (off);
-//   5. long range, when due: the long-range frame on this pair, its result published after one
+//   5. long range, when due: the long-range frame on this pair (with the short-range grid's view
+//      of the 4 m round the robot as labels for the map, grid_to_map.h), its result published after one
 //      long-range period (the latency the threaded robot loop has at worst); lockstep, so a run is
 //      deterministic;
 //   6. the command through the gate (zero while stopped, or once at the goal) to the drives.
@@ -88,6 +89,7 @@ struct DrivingLoopParams {
   float compass_tau_s = 5.0f;         // the odometry heading's pull toward the IMU's compass
   float carry_jump_m = 2.5f;          // an offset jump this large in one cycle: the robot was carried
   bool carry_keeps_map = true;        // a carry moves the robot in the map (false: clears the map)
+  GridToMapParams grid_to_map;        // the short-range grid's view into the long-range map
   plan::TrajectorySetParams trajectories;
   plan::ObstacleGridParams grid;
   plan::ObstacleDetectorParams detector;
@@ -251,6 +253,8 @@ class DrivingLoop {
     uint32_t epoch = 0;
     bool reset = false;  // reset the map around reset_pose first (the robot was carried)
     msg::Pose2D reset_pose;
+    map::StereoPoint near_points[kMaxGridMapPoints];  // the grid's view at the handoff
+    int near_count = 0;
     CpuMsFn cpu_ms = nullptr;
     uint64_t frame = 0;  // long_range_frames_ after the handoff
   };
@@ -289,6 +293,7 @@ class DrivingLoop {
   DeadReckoning odo_;
   bool odo_started_ = false;
   uint64_t last_imu_us_ = 0;
+  map::StereoPoint near_points_[kMaxGridMapPoints];  // lockstep: the grid's view for the long range
   double compass_yaw_rad_ = 0;  // the IMU's last absolute heading
   bool have_compass_ = false;
   double offset_x_m_ = 0, offset_y_m_ = 0;  // filter - odometry positions

@@ -49,6 +49,11 @@ void LongRangeStage::reset(const msg::Pose2D& pose) {
   route_count_ = 0;
 }
 
+void LongRangeStage::set_near_points(const map::StereoPoint* points, int count) {
+  near_count_ = count < 0 ? 0 : (count > kMaxGridMapPoints ? kMaxGridMapPoints : count);
+  for (int i = 0; i < near_count_; ++i) near_points_[i] = points[i];
+}
+
 Status LongRangeStage::process(int head, ConstImageU8 left, ConstImageU8 right, const msg::Pose2D& pose,
                                double goal_x_m, double goal_y_m, uint64_t now_us, plan::CostToGoalResult* out,
                                LongRangeStageStats* st, Error* err) {
@@ -112,6 +117,9 @@ Status LongRangeStage::process(int head, ConstImageU8 left, ConstImageU8 right, 
   Error merr;
   if (n_stereo > 0 && map_.insert_stereo(pose, now_us, stereo_points_, n_stereo, &ins, &merr) == Status::kOk)
     s.stereo_points = ins.inserted;
+  if (near_count_ > 0 && map_.insert_stereo(pose, now_us, near_points_, near_count_, &ins, &merr) == Status::kOk)
+    s.grid_points = ins.inserted;
+  near_count_ = 0;
   if (n_far > 0 && map_.insert_energies(pose, now_us, far_points_, n_far, &ins, &merr) == Status::kOk)
     s.far_points_in_map = ins.inserted;
   map_.follow(pose);

@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "control/far_field.h"
+#include "control/grid_to_map.h"
 #include "core/camera_model.h"
 #include "core/status.h"
 #include "map/polar_map.h"
@@ -82,6 +83,7 @@ struct LongRangeStageStats {
   stereo::SupervisorVerdict verdict = stereo::SupervisorVerdict::kNotProcessed;
   int labelled = 0;         // supervisor windows with a label
   int stereo_points = 0;    // of those, into the map
+  int grid_points = 0;      // the short-range grid's labels into the map
   FarFieldStats far;
   int far_points_in_map = 0;
   int settled = 0;
@@ -108,6 +110,9 @@ class LongRangeStage {
 
   // Resets the map around a pose (start, or after the robot was carried), and forgets the route.
   void reset(const msg::Pose2D& pose_local);
+  // Labels for the next process() to put into the map besides the supervisor's (vehicle frame:
+  // the short-range grid's view, grid_to_map.h); copied, at most kMaxGridMapPoints.
+  void set_near_points(const map::StereoPoint* points, int count);
 
   // One frame of `head`. out: allocated by cost_to_goal().allocate().
   // @retval kOk; kNoData (no path to the goal: out holds what was solved, every cell unreachable);
@@ -144,6 +149,8 @@ class LongRangeStage {
   stereo::WindowLabel labels_[kMaxWindows];
   int window_count_ = 0;
   map::StereoPoint stereo_points_[kMaxWindows];
+  map::StereoPoint near_points_[kMaxGridMapPoints];
+  int near_count_ = 0;
   map::EnergyPoint* far_points_ = nullptr;
   plan::GroundEstimate ground_;
   plan::RoutePoint route_[kMaxRoutePoints];  // the last solve's route from the robot, favoured by the next

@@ -1,0 +1,126 @@
+// The short-range grid's view as map labels: a wall the grid sees comes out as obstacle labels
+// where it stands (in the vehicle frame, the robot turned too), open ground as ground, what the
+// grid never saw as nothing; and the map's cells there then say so.
+#include "control/grid_to_map.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "map/cost_model.h"
+
+namespace lagr::control {
+namespace {
+
+// Flat ground seen in the 3 m round (sx, sy), a wall 0.5 m high along x = wall_x (local frame).
+void see_a_wall(plan::ObstacleGrid* g, double sx, double sy, double wall_x, uint64_t t_us) {
+  g->clear();
+  g->recentre(sx, sy);
+  for (int frame = 0; frame < 2; ++frame) {  // obstacles are confirmed by two frames
+    g->begin_frame(sx, sy);
+    for (double y = sy - 3; y < sy + 3; y += 0.03)
+      for (double x = sx - 3; x < sx + 3; x += 0.03) {
+        if (std::hypot(x - sx, y - sy) > 3) continue;
+        g->add_point(x, y, 0.0f);
+        if (std::fabs(x - wall_x) < 0.1)
+          for (float z = 0.1f; z < 0.6f; z += 0.1f) g->add_point(x, y, z);
+      }
+    g->commit_frame(t_us + frame);
+  }
+}
+
+TEST(GridToMap, AWallSeenByTheGridIsObstacleWhereItStandsAndTheRestGround) {
+  static plan::ObstacleGrid grid;
+  Error err;
+  ASSERT_EQ(grid.init(plan::ObstacleGridParams(), &err), Status::kOk) << err.message;
+  const uint64_t t = 1000000;
+  see_a_wall(&grid, 10, 20, 12, t);  // the wall 2 m east of the robot
+  for (const double yaw : {0.0, M_PI / 2}) {
+    msg::Pose2D pose;
+    pose.x_m = 10;
+    pose.y_m = 20;
+    pose.yaw_rad = yaw;
+    static map::StereoPoint pts[kMaxGridMapPoints];
+    const int n = grid_to_map_points(grid, pose, t + 1, GridToMapParams(), pts, kMaxGridMapPoints);
+    int obstacles = 0, ground = 0, misplaced = 0, beyond = 0;
+    for (int i = 0; i < n; ++i) {
+      // Back to the local frame.
+      const double c = std::cos(yaw), s = std::sin(yaw);
+      const double x = pose.x_m + c * pts[i].x_m - s * pts[i].y_m;
+      const double y = pose.y_m + s * pts[i].x_m + c * pts[i].y_m;
+      if (std::hypot(x - 10, y - 20) > 3.3) ++beyond;  // the grid saw nothing there
+      if (pts[i].label == msg::kObstacle) {
+        ++obstacles;
+        if (std::fabs(x - 12) > 0.3) ++misplaced;
+      } else {
+        EXPECT_EQ(pts[i].label, msg::kGround);
+        ++ground;
+        if (std::fabs(x - 12) < 0.25) ++misplaced;  // nor beside it
+      }
+    }
+    printf("yaw %.0f deg: %d labels, %d obstacle, %d ground\n", yaw * 180 / M_PI, n, obstacles, ground);
+    // The wall, 0.2 m thick, crosses the 3 m disc over 2 * sqrt(9 - 4) = 4.5 m: about 90 blocks of
+    // 0.1 m.
+    EXPECT_GE(obstacles, 60);
+    EXPECT_LE(obstacles, 140);
+    EXPECT_GT(ground, 2000);  // the rest of the seen disc (28 m^2 is 2800 blocks)
+    EXPECT_EQ(misplaced, 0);
+    EXPECT_EQ(beyond, 0);
+  }
+}
+
+TEST(GridToMap, TheMapsCellsAtTheWallTurnLethal) {
+  static plan::ObstacleGrid grid;
+  Error err;
+  ASSERT_EQ(grid.init(plan::ObstacleGridParams(), &err), Status::kOk) << err.message;
+  const uint64_t t = 1000000;
+  see_a_wall(&grid, 0, 0, 2, t);
+  msg::Pose2D pose;
+  static map::StereoPoint pts[kMaxGridMapPoints];
+  const int n = grid_to_map_points(grid, pose, t + 1, GridToMapParams(), pts, kMaxGridMapPoints);
+  map::PolarGeometry g;
+  ASSERT_EQ(map::make_polar_geometry(map::PolarGeometryParams(), &g, &err), Status::kOk);
+  static map::PolarMap m;
+  ASSERT_EQ(m.init(g, map::PolarMapParams(), &err), Status::kOk) << err.message;
+  m.reset(0, 0);
+  ASSERT_EQ(m.insert_stereo(pose, t, pts, n, nullptr, &err), Status::kOk) << err.message;
+  static uint8_t cost[1 << 16];
+  ASSERT_LE(m.cell_count(), static_cast<int>(sizeof cost));
+  m.cost_grid(t, cost);
+  // The cell of every label says what the label said (away from the wall, whose cells are wider
+  // than a label there).
+  int lethal = 0, ground = 0;
+  for (int i = 0; i < n; ++i) {
+    const int c = m.cell_at(pts[i].x_m, pts[i].y_m);
+    ASSERT_GE(c, 0);
+    if (pts[i].label == msg::kObstacle) {
+      EXPECT_EQ(cost[c], map::kCostLethal) << "at " << pts[i].x_m << ", " << pts[i].y_m;
+      ++lethal;
+    } else {
+      EXPECT_NE(cost[c], map::kCostUnknown);
+      if (std::fabs(pts[i].x_m - 2) > 0.4) {  // (a cell the wall shares may be lethal)
+        EXPECT_NE(cost[c], map::kCostLethal) << "at " << pts[i].x_m << ", " << pts[i].y_m;
+        ++ground;
+      }
+    }
+  }
+  EXPECT_GT(lethal, 40);
+  EXPECT_GT(ground, 1000);
+  EXPECT_EQ(cost[m.cell_at(-6, 0)], map::kCostUnknown);  // the grid never saw it
+}
+
+TEST(GridToMap, NothingWithoutARadiusAndNeverMoreThanAsked) {
+  static plan::ObstacleGrid grid;
+  Error err;
+  ASSERT_EQ(grid.init(plan::ObstacleGridParams(), &err), Status::kOk) << err.message;
+  see_a_wall(&grid, 0, 0, 1, 1000000);
+  msg::Pose2D pose;
+  map::StereoPoint pts[10];
+  GridToMapParams off;
+  off.radius_m = 0;
+  EXPECT_EQ(grid_to_map_points(grid, pose, 1000001, off, pts, 10), 0);
+  EXPECT_EQ(grid_to_map_points(grid, pose, 1000001, GridToMapParams(), pts, 10), 10);
+}
+
+}  // namespace
+}  // namespace lagr::control
