@@ -19,9 +19,15 @@
 namespace lagr::sim {
 namespace {
 
+// Depth bands for scrub (m, along the optical axis): near (the short-range loop must still see
+// it), middle, far (where real brush defeats stereo).
+constexpr float kScrubBandsM[4] = {0.0f, 3.0f, 6.0f, 15.0f};
+
 struct Tally {
   long ground = 0, ground_matched = 0, ground_bad3 = 0, ground_bad1 = 0;
-  long scrub = 0, scrub_matched = 0, scrub_bad1 = 0;
+  long scrub = 0, scrub_matched = 0, scrub_bad1 = 0;  // 4-15 m, as first measured
+  // Scrub by depth band (kScrubBandsM): pixels, matched, matched within 1 px.
+  long band_px[3] = {}, band_matched[3] = {}, band_good1[3] = {};
   long grass_matched = 0, grass_high = 0;
   double worst_frame_bad3 = 0;
   int frames = 0;
@@ -77,11 +83,20 @@ void score_course(const char* name, Tally* t) {
               gb3 += err_px > 3;
               t->ground_bad1 += err_px > 1;
             }
-          } else if (cl == kClassScrub && z > 4 && z < 15) {
-            ++t->scrub;
+          } else if (cl == kClassScrub && z < kScrubBandsM[3]) {
+            int b = 0;
+            while (z >= kScrubBandsM[b + 1]) ++b;
+            ++t->band_px[b];
             if (dq) {
-              ++t->scrub_matched;
-              t->scrub_bad1 += err_px > 1;
+              ++t->band_matched[b];
+              t->band_good1[b] += err_px <= 1;
+            }
+            if (z > 4) {
+              ++t->scrub;
+              if (dq) {
+                ++t->scrub_matched;
+                t->scrub_bad1 += err_px > 1;
+              }
             }
           } else if (cl == kClassTallGrass && z < 10 && dq) {
             Eigen::Vector3d pv;
@@ -116,6 +131,13 @@ TEST(StereoOnSim, MatcherFindsTexturedGroundWithin12mAndStrugglesWithScrubAndGra
          "scrub 4-15 m: %.1f%% matched, bad1 %.1f%%; tall grass < 10 m: %.0f%% of matched points > 0.3 m up\n",
          t.frames, 100 * density, 100 * bad3, 100 * t.worst_frame_bad3, 100 * ground_bad1,
          100.0 * t.scrub_matched / t.scrub, 100 * scrub_bad1, 100 * grass_high);
+  double band_matched[3], band_good1[3];
+  for (int b = 0; b < 3; ++b) {
+    band_matched[b] = t.band_px[b] ? static_cast<double>(t.band_matched[b]) / t.band_px[b] : 0.0;
+    band_good1[b] = t.band_px[b] ? static_cast<double>(t.band_good1[b]) / t.band_px[b] : 0.0;
+    printf("stereo on sim: scrub %.0f-%.0f m: %ld px, %.1f%% matched, %.1f%% matched within 1 px\n", kScrubBandsM[b],
+           kScrubBandsM[b + 1], t.band_px[b], 100 * band_matched[b], 100 * band_good1[b]);
+  }
   // The brief's bar: < 10% bad pixels (> 3 px) on textured ground within 12 m. Measured 0.2% over
   // all frames, 6.4% in the worst single frame.
   EXPECT_LT(bad3, 0.10);
