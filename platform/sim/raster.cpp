@@ -1,5 +1,6 @@
 #include "platform/sim/raster.h"
 
+#include "platform/sim/hash.h"
 #include "platform/sim/noise.h"
 
 #include <cmath>
@@ -26,6 +27,12 @@ inline bool keep_sample(const Perforation* h, int64_t x, int64_t y, float depth)
   const float px = h->origin[0] + z * (h->ray0[0] + fx * h->ray_du[0] + fy * h->ray_dv[0]);
   const float py = h->origin[1] + z * (h->ray0[1] + fx * h->ray_du[1] + fy * h->ray_dv[1]);
   const float pz = h->origin[2] + z * (h->ray0[2] + fx * h->ray_du[2] + fy * h->ray_dv[2]);
+  if (h->stem_k > 0) {
+    const float phase = h->stem_k * ((px - h->stem_x0) * h->stem_lx + (py - h->stem_y0) * h->stem_ly);
+    if (std::cos(phase) >= h->stem_keep) return true;  // on a stem
+    const int32_t gap = static_cast<int32_t>(std::floor(phase * (1.0f / 6.2831853f)));
+    if (hash_unit(hash3(h->stem_seed, static_cast<uint32_t>(gap), 0)) >= h->stem_open) return true;  // a closed gap
+  }
   return noise3(*h->noise, px, py, pz, h->wave_m) >= h->threshold;
 }
 

@@ -35,6 +35,14 @@ struct Perforation {
   float origin[3], ray0[3], ray_du[3], ray_dv[3];
   float wave_m = 0.1f;
   float threshold = -1e9f;
+  // Upright stems (stem_k > 0): a sample is also kept where cos(stem_k * lateral) >= stem_keep
+  // (on a stem), lateral = (x - stem_x0) * stem_lx + (y - stem_y0) * stem_ly, metres across the
+  // stems' rows; and in the gap from stem n to n + 1 unless hash_unit(hash3(stem_seed, n, 0)) is
+  // below stem_open, the share of the gaps that are open.
+  float stem_k = 0;  // 2 pi / stem spacing, rad/m; 0: no stems
+  float stem_keep = 2.0f, stem_open = 0;
+  float stem_x0 = 0, stem_y0 = 0, stem_lx = 1, stem_ly = 0;
+  uint32_t stem_seed = 0;
 };
 
 // Draws one triangle (either winding). Coordinates must lie within +-kGuardBandPx.

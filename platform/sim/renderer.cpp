@@ -20,10 +20,13 @@ constexpr float kGrassThinFromM = 4.0f;     // past here stems thin out as 1/ran
 constexpr float kBladeWidthM = 0.02f;
 constexpr float kMinObjectPx = 0.7f;        // objects smaller than this on screen are not drawn
 constexpr uint32_t kGrassSeedSalt = 0x67726173u;  // "gras"
-// Brush is porous: holes about kBrushHoleWaveM across, a third of its surface, show what is
-// inside and behind. Holes close up (the pixel sees a mix) once they span under two pixels.
-constexpr float kBrushHoleWaveM = 0.09f;
-constexpr float kBrushHoleThreshold = -0.45f;
+// Brush is porous: its stems stand in rows with open gaps between them (StereoRenderer::
+// kStemSpacingM), and twigs about kTwigWaveM across fill the gaps where noise3 exceeds
+// kTwigThreshold (73% of them). Twigs thin out (a pixel would see mostly what lies behind them)
+// once they span under two pixels; the gaps close one by one before they do
+// (StereoRenderer::stem_gaps_open), and the shader paints the stems instead.
+constexpr float kTwigWaveM = 0.03f;
+constexpr float kTwigThreshold = -0.6f;
 
 float wrap_pi(float a) {
   while (a > static_cast<float>(M_PI)) a -= 2.0f * static_cast<float>(M_PI);
@@ -129,7 +132,7 @@ void StereoRenderer::setup_view(CameraView* v, const Eigen::Isometry3d& T) {
     for (int k = 0; k < 3; ++k) v->planes[i][k] = n[i][k] / len;
   }
   v->holes.noise = &world_->noise();
-  v->holes.wave_m = kBrushHoleWaveM;
+  v->holes.wave_m = kTwigWaveM;
   for (int k = 0; k < 3; ++k) {
     v->holes.origin[k] = v->origin_world[k];
     v->holes.ray0[k] = v->ray0[k];
@@ -235,16 +238,28 @@ void StereoRenderer::draw_objects(CameraView* v) {
       cam[3 * k + 1] = p.y();
       cam[3 * k + 2] = p.z();
     }
-    // Bushes near enough for their holes to show are drawn porous, inside walls included.
+    // Bushes near enough for the gaps between their stems to show are drawn porous, inside walls
+    // included. The stems' rows run along the line of sight from the head to the bush (both eyes
+    // share it, so the pair sees one world): a stand of upright stems shows upright lines from
+    // every side, and so does this, at the spacing's period in the image.
     const Perforation* holes = nullptr;
-    if (o.kind == WorldObjectKind::kBush) {
-      const float fade = (kBrushHoleWaveM * projector_.fx / dist - 2.0f) * 0.5f;
-      if (fade > 0) {
-        // From no holes (noise never falls 3 sigma low) to kBrushHoleThreshold as they resolve.
-        const float t = fade < 1 ? fade : 1.0f;
-        v->holes.threshold = -3.0f + t * (kBrushHoleThreshold + 3.0f);
-        holes = &v->holes;
-      }
+    const float open = o.kind == WorldObjectKind::kBush ? stem_gaps_open(dist, projector_.fx) : 0.0f;
+    if (open > 0) {
+      v->holes.stem_k = 6.2831853f / kStemSpacingM;
+      v->holes.stem_keep = kStemKeepCos;
+      v->holes.stem_open = open;
+      v->holes.stem_seed = o.seed;
+      const float ux = o.x_m - head_world_.x(), uy = o.y_m - head_world_.y();
+      const float ul = std::sqrt(ux * ux + uy * uy) + 1e-6f;
+      v->holes.stem_x0 = o.x_m;
+      v->holes.stem_y0 = o.y_m;
+      v->holes.stem_lx = -uy / ul;
+      v->holes.stem_ly = ux / ul;
+      // Twigs in the gaps: none (noise never rises 3 sigma high) to kTwigThreshold as they resolve.
+      const float twigs = (kTwigWaveM * projector_.fx / dist - 2.0f) * 0.5f;
+      const float t = twigs <= 0 ? 0.0f : (twigs < 1 ? twigs : 1.0f);
+      v->holes.threshold = 3.0f + t * (kTwigThreshold - 3.0f);
+      holes = &v->holes;
     }
     const MeshTriangle* tris = mesh.triangles() + o.first_tri[lod];
     for (uint32_t t = 0; t < o.tri_count[lod]; ++t) {
@@ -393,6 +408,7 @@ Status StereoRenderer::render(const Eigen::Isometry3d& T_world_from_left, uint32
   stats_.grass_blades = static_cast<uint32_t>(blade_count_);
 
   frame_ = frame;
+  head_world_ = head;
   if (parallel_) {
     eyes_.post(&StereoRenderer::eye_job, this, 1);
     render_eye(0);

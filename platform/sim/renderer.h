@@ -90,6 +90,20 @@ class StereoRenderer {
   static constexpr float kMinRangeM = 0.4f;
   static constexpr float kMaxRangeM = 400.0f;
   static constexpr int kBlurRingRows = 3;        // the lens blur's vertical taps
+  // Scrub: upright stems kStemSpacingM apart, each a third of that thick (solid where
+  // cos(2 pi lateral / spacing) >= kStemKeepCos); the gaps between them are holes (what lies
+  // behind shows through) while they span kGapOpenPx or more, and close one by one (by a hash of
+  // the gap) down to kGapClosedPx, so no open gap is ever thinner than that.
+  static constexpr float kStemSpacingM = 0.12f;
+  static constexpr float kStemKeepCos = 0.5f;
+  static constexpr float kStemGapM = kStemSpacingM * 2.0f / 3.0f;  // acos(0.5) = pi / 3 each side
+  static constexpr float kGapOpenPx = 2.5f, kGapClosedPx = 2.0f;
+  // The share of a bush's stem gaps that are open seen from dist_m (1 within 12.5 m at 390 px,
+  // 0 past 15.6 m).
+  static float stem_gaps_open(float dist_m, float fx_px) {
+    const float t = (kStemGapM * fx_px / dist_m - kGapClosedPx) / (kGapOpenPx - kGapClosedPx);
+    return t <= 0 ? 0.0f : (t < 1 ? t : 1.0f);
+  }
 
   // `world` must outlive the renderer; calib gives the image size and intrinsics (the pose comes
   // with each render call). `shared`, when given, is the scratch to render in (it must outlive the
@@ -155,6 +169,7 @@ class StereoRenderer {
   EyeWorker eyes_;
   bool parallel_ = false;
   uint32_t frame_ = 0;  // the frame being rendered (for the eye thread)
+  Eigen::Vector3f head_world_ = Eigen::Vector3f::Zero();  // midway between the pair's eyes
 
   // Terrain mesh of the current frame (in the scratch).
   float* mesh_world_ = nullptr;     // (kRings + 1) * (kSpokes + 1) * 3

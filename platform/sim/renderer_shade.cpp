@@ -18,6 +18,8 @@ constexpr float kHazeRangeM = 1200.0f;
 constexpr float kSunDiscRad = 0.0047f;
 constexpr float kCloudHeightM = 1500.0f;
 constexpr float kTwigPeriodM = 0.04f;    // the scrub's fine, repeating twig lattice
+constexpr float kStemContrast = 1.5f;    // painted stems: albedo x (1 + this x profile)
+constexpr float kStemHarmonic = 0.5f;    // the profile's second harmonic (narrower, brighter stems)
 constexpr float kCloseFootprintM = Terrain::kCellM;  // below this, ground colour is computed exactly
 constexpr float kTwoPi = 6.2831853f;
 
@@ -31,6 +33,7 @@ float pattern_sin(float x) {
   const float r2 = r * r;
   return r * (1.0f + r2 * (-1.0f / 6 + r2 * (1.0f / 120 + r2 * (-1.0f / 5040 + r2 * (1.0f / 362880)))));
 }
+float pattern_cos(float x) { return pattern_sin(x + 0.25f * kTwoPi); }
 float smoothstep(float a, float b, float v) {
   const float t = clamp01((v - a) / (b - a));
   return t * t * (3 - 2 * t);
@@ -260,10 +263,21 @@ void StereoRenderer::shade(CameraView* v, bool want_truth, int y_begin, int y_en
               }
               const float a[3] = {0.13f, 0.10f, 0.06f}, b[3] = {0.08f, 0.085f, 0.045f};
               mix3(albedo, a, b, var);
-              // Twigs: a fine lattice that repeats every kTwigPeriodM, the same in every bush; its
-              // contrast wanders, and dark gaps open between clumps.
-              // Stems: upright, kTwigPeriodM apart in two crossing rows (turned per bush), so on
-              // every side they repeat along the image rows; they wander a little as they rise.
+              // Stems: upright, kStemSpacingM apart in rows along the line of sight from the head
+              // (as the rasteriser cuts the gaps between them): bright where the stems are. Once
+              // the gaps close up with range they are painted here instead, a repeating pattern
+              // whose period in the image falls to a few pixels, faded by octave as it nears one.
+              const float ux = o.x_m - head_world_.x(), uy = o.y_m - head_world_.y();
+              const float ul = std::sqrt(ux * ux + uy * uy) + 1e-6f;
+              const float lateral = (rx * -uy + ry * ux) / ul;
+              const float bx = o.bound[0] - v->origin_world.x(), by = o.bound[1] - v->origin_world.y(),
+                          bz = o.bound[2] - v->origin_world.z();
+              const float painted = 1.0f - stem_gaps_open(std::sqrt(bx * bx + by * by + bz * bz), projector_.fx);
+              const float q = (kTwoPi / kStemSpacingM) * lateral;  // 0 on a stem's axis
+              const float stems = pattern_cos(q) + kStemHarmonic * octave_weight(0.5f * kStemSpacingM, fp) * pattern_cos(2 * q);
+              const float sw = painted * octave_weight(kStemSpacingM, fp);
+              // Twigs: a fine lattice that repeats every kTwigPeriodM, the same in every bush, in two
+              // crossing rows (turned per bush); they wander a little as they rise.
               const float turn = kTwoPi * var;
               const float ct = std::cos(turn), st = std::sin(turn);
               const float along = ct * P[0] + st * P[1], across = -st * P[0] + ct * P[1];
@@ -276,7 +290,9 @@ void StereoRenderer::shade(CameraView* v, bool want_truth, int y_begin, int y_en
               const float leaves = octave_weight(0.2f, fp) * smoothstep(0.5f, 1.2f, noise3(noise, P[0] + 5, P[1], P[2], 0.2f));
               const float leaf[3] = {0.09f, 0.10f, 0.04f};
               mix3(albedo, albedo, leaf, 0.6f * leaves);
-              for (float& c : albedo) c *= std::fmax(0.1f, (1.0f + 0.7f * tw * lattice) * (1.0f - 0.75f * gaps));
+              for (float& c : albedo) {
+                c *= std::fmax(0.1f, (1.0f + 0.7f * tw * lattice + kStemContrast * sw * stems) * (1.0f - 0.75f * gaps));
+              }
               wrap_light = true;
               cls = kClassScrub;
               break;

@@ -2,7 +2,8 @@
 // two courses' reference paths, a frame every 3 m, with the trained DBN (tables/dbn_weights).
 // The figures are measured (README.md gives the full runs and the command) and asserted with a
 // margin, as is the paper's claim where it holds here: the learned features beat raw YUV beyond
-// 20 m. Where they lose to the colour histograms (random:2, 80+ m on cul-de-sac) the floors say so.
+// 20 m (on cul-de-sac out to 80 m; past it they tie). Where they lose to the colour histograms
+// (random:2) the floors say so.
 #include "app/near_far_sim.h"
 
 #include <cstdio>
@@ -61,9 +62,10 @@ void expect_measured(const longrange::NearFarScores& s, const double measured[3]
   }
 }
 
-// The learned features' accuracy above raw YUV's in every band beyond 20 m, by at least `margin`.
-void expect_learned_beats_raw_yuv(const longrange::NearFarScores& s, double margin) {
-  for (int b = 1; b < longrange::kEvalBands; ++b) {
+// The learned features' accuracy above raw YUV's in the bands beyond 20 m up to last_band, by at
+// least `margin`.
+void expect_learned_beats_raw_yuv(const longrange::NearFarScores& s, double margin, int last_band) {
+  for (int b = 1; b <= last_band; ++b) {
     EXPECT_GT(s.band[kLearned][b].accuracy(), s.band[kRawYuv][b].accuracy() + margin) << "band " << b;
   }
 }
@@ -73,19 +75,22 @@ TEST(NearFarSim, CulDeSacShortRun) {
   SimRunFigures r;
   ASSERT_TRUE(run("cul-de-sac", &r));
   EXPECT_EQ(r.stats.frames, 20);
-  EXPECT_GT(r.truth.trained, 1500);  // measured 1772
-  EXPECT_GT(r.truth.trained_obstacles, 1200);  // 1462
-  // The supervisor teaches well (measured 0.990 here, 0.991 on the full run).
+  // Measured 997 windows, 659 of them obstacles (1772 and 1462 before the scrub's stems let the
+  // background through: stereo now loses most scrub beyond ~6 m, so there is less to learn from).
+  EXPECT_GT(r.truth.trained, 800);
+  EXPECT_GT(r.truth.trained_obstacles, 500);
+  // The supervisor teaches well (measured 0.983 here; 0.991 on the full run before the scrub change).
   EXPECT_GT(r.truth.supervisor.accuracy(), 0.95);
-  // Measured (trained DBN) for 20-40, 40-80, 80+ m: learned features, colour histograms, raw YUV.
-  const double measured[3][3] = {{0.828, 0.752, 0.583}, {0.792, 0.654, 0.591}, {0.697, 0.559, 0.555}};
+  // Measured (trained DBN) for 20-40, 40-80, 80+ m: learned features, colour histograms, raw YUV
+  // (before the scrub change: {0.828, 0.752, 0.583}, {0.792, 0.654, 0.591}, {0.697, 0.559, 0.555}).
+  const double measured[3][3] = {{0.812, 0.712, 0.556}, {0.596, 0.501, 0.507}, {0.738, 0.604, 0.560}};
   expect_measured(r.truth, measured);
-  // The learned features beat both foils out to 80 m here (measured by 0.036 and 0.098 over the
-  // histograms, 0.131 and 0.193 over raw YUV).
+  // The learned features beat both foils out to 80 m here (measured by 0.216 and 0.211 over the
+  // histograms, 0.074 and 0.108 over raw YUV); past 80 m they tie with raw YUV (0.556 vs 0.560).
   for (int b = 1; b <= 2; ++b) {
     EXPECT_GT(r.truth.band[kLearned][b].accuracy(), r.truth.band[kColourHistogram][b].accuracy()) << "band " << b;
   }
-  expect_learned_beats_raw_yuv(r.truth, 0.0);
+  expect_learned_beats_raw_yuv(r.truth, 0.0, 2);
   // Self-scoring graded predictions from the first two bands as the robot drove on.
   EXPECT_GT(r.self.band[0].checked, 50);
   EXPECT_GT(r.self.band[1].checked, 50);
@@ -96,11 +101,14 @@ TEST(NearFarSim, RandomCourseShortRun) {
   SimRunFigures r;
   ASSERT_TRUE(run("random:2", &r));
   EXPECT_EQ(r.stats.frames, 20);
-  EXPECT_GT(r.truth.supervisor.accuracy(), 0.95);  // measured 0.983
-  const double measured[3][3] = {{0.961, 0.941, 0.890}, {0.998, 0.989, 0.982}, {0.867, 0.800, 0.729}};
+  EXPECT_GT(r.truth.supervisor.accuracy(), 0.95);  // measured 0.963
+  // Before the scrub change: {0.961, 0.941, 0.890}, {0.998, 0.989, 0.982}, {0.867, 0.800, 0.729}.
+  const double measured[3][3] = {{0.930, 0.901, 0.788}, {0.986, 0.981, 0.965}, {0.841, 0.803, 0.770}};
   expect_measured(r.truth, measured);
-  // Raw YUV is beaten by 0.094 .. 0.161; the colour histograms win on this course (README).
-  expect_learned_beats_raw_yuv(r.truth, 0.05);
+  // Raw YUV is beaten by 0.089 and 0.098 out to 80 m, by 0.018 past it (0.094 .. 0.161 before the
+  // scrub change); the colour histograms win on this course (README).
+  expect_learned_beats_raw_yuv(r.truth, 0.05, 2);
+  expect_learned_beats_raw_yuv(r.truth, 0.0, 3);
 }
 
 // The same run twice gives the same figures: rendering, stereo, the supervisor and the learner

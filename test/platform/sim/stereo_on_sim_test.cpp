@@ -138,17 +138,27 @@ TEST(StereoOnSim, MatcherFindsTexturedGroundWithin12mAndStrugglesWithScrubAndGra
     printf("stereo on sim: scrub %.0f-%.0f m: %ld px, %.1f%% matched, %.1f%% matched within 1 px\n", kScrubBandsM[b],
            kScrubBandsM[b + 1], t.band_px[b], 100 * band_matched[b], 100 * band_good1[b]);
   }
-  // The brief's bar: < 10% bad pixels (> 3 px) on textured ground within 12 m. Measured 0.2% over
-  // all frames, 6.4% in the worst single frame.
+  // The brief's bar: < 10% bad pixels (> 3 px) on textured ground within 12 m. Measured 0.27% over
+  // all frames, 2.0% in the worst single frame.
   EXPECT_LT(bad3, 0.10);
   EXPECT_LT(t.worst_frame_bad3, 0.15);
-  EXPECT_GT(density, 0.50);  // measured 78%: the textures give the matcher plenty to match
+  EXPECT_GT(density, 0.50);  // measured 79%: the textures give the matcher plenty to match
   // Brush is porous and its stems repeat: matches there are off by > 1 px several times as often
-  // as on the ground (measured 10.0% vs 2.8%; at 10 m one pixel is 2 m of range).
+  // as on the ground (measured 26.3% vs 2.7%; at 10 m one pixel is 2 m of range).
   EXPECT_GT(scrub_bad1, 3 * ground_bad1);
+  // By depth band. Close up the stems, twigs and leaves resolve and stereo finds the scrub (the
+  // short-range loop stops before it): measured 77.3% matched, 70.5% within 1 px (81.1% and
+  // 77.0% before the stems' gaps opened). Beyond 6 m the stems' period in the image falls to 3-8
+  // px and the background shows between them: 59.3% matched, 46.7% within 1 px (94.5% and 88.2%
+  // before); 3-6 m, the transition, 61.5% and 45.2%.
+  for (int b = 0; b < 3; ++b) ASSERT_GT(t.band_px[b], 100000) << "band " << b;
+  EXPECT_GT(band_matched[0], 0.70);
+  EXPECT_GT(band_good1[0], 0.65);
+  EXPECT_LT(band_good1[2], 0.55);
+  EXPECT_GT(band_good1[0], band_good1[2] + 0.15);
   ASSERT_GT(t.grass_matched, 5000);
   // Tall grass is thin upright geometry: stereo puts a good share of it well above the ground,
-  // where a height test calls it an obstacle (measured 22%).
+  // where a height test calls it an obstacle (measured 32%).
   EXPECT_GT(grass_high, 0.15);
 }
 
