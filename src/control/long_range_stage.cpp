@@ -50,8 +50,8 @@ void LongRangeStage::reset(const msg::Pose2D& pose) {
 }
 
 void LongRangeStage::set_near_points(const map::StereoPoint* points, int count) {
-  near_count_ = count < 0 ? 0 : (count > kMaxGridMapPoints ? kMaxGridMapPoints : count);
-  for (int i = 0; i < near_count_; ++i) near_points_[i] = points[i];
+  near_points_ = points;
+  near_count_ = points != nullptr && count > 0 ? count : 0;
 }
 
 Status LongRangeStage::process(int head, ConstImageU8 left, ConstImageU8 right, const msg::Pose2D& pose,
@@ -119,6 +119,7 @@ Status LongRangeStage::process(int head, ConstImageU8 left, ConstImageU8 right, 
     s.stereo_points = ins.inserted;
   if (near_count_ > 0 && map_.insert_stereo(pose, now_us, near_points_, near_count_, &ins, &merr) == Status::kOk)
     s.grid_points = ins.inserted;
+  near_points_ = nullptr;
   near_count_ = 0;
   if (n_far > 0 && map_.insert_energies(pose, now_us, far_points_, n_far, &ins, &merr) == Status::kOk)
     s.far_points_in_map = ins.inserted;

@@ -111,7 +111,7 @@ class LongRangeStage {
   // Resets the map around a pose (start, or after the robot was carried), and forgets the route.
   void reset(const msg::Pose2D& pose_local);
   // Labels for the next process() to put into the map besides the supervisor's (vehicle frame:
-  // the short-range grid's view, grid_to_map.h); copied, at most kMaxGridMapPoints.
+  // the short-range grid's view, grid_to_map.h). Not copied: the caller keeps them until then.
   void set_near_points(const map::StereoPoint* points, int count);
 
   // One frame of `head`. out: allocated by cost_to_goal().allocate().
@@ -149,7 +149,7 @@ class LongRangeStage {
   stereo::WindowLabel labels_[kMaxWindows];
   int window_count_ = 0;
   map::StereoPoint stereo_points_[kMaxWindows];
-  map::StereoPoint near_points_[kMaxGridMapPoints];
+  const map::StereoPoint* near_points_ = nullptr;  // the caller's, for the next process()
   int near_count_ = 0;
   map::EnergyPoint* far_points_ = nullptr;
   plan::GroundEstimate ground_;

@@ -298,6 +298,7 @@ Status CostToGoal::solve(const uint8_t* map_cost, double centre_x_m, double cent
     }
   }
   if (heap_size_ == 0) {
+    forget_favour();
     out->settled = 0;
     return fail(err, Status::kNoData, "cost to goal: every source cell is lethal (goal %s)",
                 goal_cell >= 0 ? "cell" : "side of the map edge");
@@ -323,12 +324,15 @@ Status CostToGoal::solve(const uint8_t* map_cost, double centre_x_m, double cent
       heap_push_or_decrease(o, kc + nd[j] * 0.5f * (fc + fo) * along + enter_c);
     }
   }
-  if (any_favoured_) {
-    std::memset(favoured_, 0, static_cast<size_t>(n));
-    any_favoured_ = false;
-  }
+  forget_favour();
   out->settled = settled;
   return Status::kOk;
+}
+
+void CostToGoal::forget_favour() {
+  if (!any_favoured_) return;
+  std::memset(favoured_, 0, static_cast<size_t>(cell_count()));
+  any_favoured_ = false;
 }
 
 int CostToGoal::walk_route(const CostToGoalResult& r, double x_m, double y_m, double step_m, RoutePoint* out,

@@ -152,6 +152,7 @@ class CostToGoal {
  private:
   uint8_t lethal_as(int cell) const;
   void inflate_walls(const uint8_t* map_cost, uint8_t* out) const;
+  void forget_favour();  // the marks last one solve, whichever way it ends
   void heap_push_or_decrease(int cell, float key);
   int heap_pop();
   void sift_up(int pos);
