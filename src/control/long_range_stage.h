@@ -53,6 +53,11 @@ constexpr float kFarLethalFromM = 60.0f;
 // robot turned back and forth between them until the operator carried it.
 constexpr float kRouteDiscount = 0.15f;
 constexpr int kMaxRoutePoints = 120;  // at 0.5 m
+// Unseen ground costs what the seen ground of its range costs on average (at least 36 cells, a
+// fifth of a ring): far out the classifier sees mostly trunks, and with unseen ground at a fixed
+// 1.5 every route swung out to where the cameras had not looked (random:4 at 120 s: 18.6 m along
+// with 3 carries before, 90.5 m with none after).
+constexpr int kUnknownLikeSeenCells = 36;
 
 inline plan::CostToGoalParams far_map_cost_to_goal_params() {
   plan::CostToGoalParams p;
@@ -64,6 +69,7 @@ inline plan::CostToGoalParams far_map_cost_to_goal_params() {
   p.clearance_cost = kClearanceCost;
   p.far_lethal_from_m = kFarLethalFromM;
   p.route_discount = kRouteDiscount;
+  p.unknown_like_seen_cells = kUnknownLikeSeenCells;
   return p;
 }
 

@@ -26,6 +26,7 @@ CostToGoal::~CostToGoal() {
   std::free(key_);
   std::free(done_);
   std::free(favoured_);
+  std::free(f_);
 }
 
 Status CostToGoal::init(const map::PolarGeometry& g, const CostToGoalParams& p, Error* err) {
@@ -52,6 +53,9 @@ Status CostToGoal::init(const map::PolarGeometry& g, const CostToGoalParams& p, 
                 "or far_lethal_from_m %g < 0, or route_discount %g not in [0, 0.5]",
                 p.near_lethal_cost, p.clearance_cost, p.far_lethal_cost, p.inflate_m, p.clearance_m,
                 p.far_lethal_from_m, p.route_discount);
+  if (p.unknown_like_seen_cells < 0)
+    return fail(err, Status::kInvalidArgument, "cost to goal: unknown_like_seen_cells = %d must be >= 0",
+                p.unknown_like_seen_cells);
   Status s = map::build_polar_tables(g, &tables_, err);
   if (s != Status::kOk) return s;
   p_ = p;
@@ -68,7 +72,8 @@ Status CostToGoal::init(const map::PolarGeometry& g, const CostToGoalParams& p, 
   key_ = static_cast<float*>(std::malloc(n * sizeof(float)));
   done_ = static_cast<uint8_t*>(std::malloc(n));
   favoured_ = static_cast<uint8_t*>(std::calloc(n, 1));
-  if (!cx_ || !cy_ || !nbr_ || !nbr_d_ || !heap_ || !pos_ || !key_ || !done_ || !favoured_)
+  f_ = static_cast<float*>(std::malloc(n * sizeof(float)));
+  if (!cx_ || !cy_ || !nbr_ || !nbr_d_ || !heap_ || !pos_ || !key_ || !done_ || !favoured_ || !f_)
     return fail(err, Status::kOutOfMemory, "cost to goal: cannot allocate the graph of %zu cells", n);
   int near_rings = 0;
   while (near_rings < rings_ && map::range_of_rho(g, near_rings + 1) <= p.grid_reach_m) ++near_rings;
@@ -190,6 +195,38 @@ void CostToGoal::inflate_walls(const uint8_t* map_cost, uint8_t* out) const {
   }
 }
 
+// Per ring, the mean factor of its known cells and those of the rings round it (cost_to_goal.h).
+void CostToGoal::guess_unknown(CostToGoalResult* out) const {
+  const float fixed = p_.unknown_factor;
+  for (int r = 0; r < rings_; ++r) out->unknown_factor[r] = fixed;
+  if (p_.unknown_like_seen_cells <= 0) return;
+  const float lethal_f = 1.0f + p_.far_lethal_cost / p_.cost_scale;
+  float sum[map::kMaxRings];
+  int count[map::kMaxRings];
+  for (int r = 0; r < rings_; ++r) {
+    const uint8_t* c = out->map_cost + static_cast<size_t>(r) * bins_;
+    float s = 0;
+    int k = 0;
+    for (int b = 0; b < bins_; ++b) {
+      if (c[b] == map::kCostUnknown) continue;
+      s += c[b] == map::kCostLethal ? lethal_f : factor(c[b]);
+      ++k;
+    }
+    sum[r] = s;
+    count[r] = k;
+  }
+  const int need = p_.unknown_like_seen_cells;
+  for (int r = 0; r < rings_; ++r) {
+    float s = sum[r];
+    int k = count[r];
+    for (int w = 1; k < need && (r - w >= 0 || r + w < rings_); ++w) {
+      if (r - w >= 0) s += sum[r - w], k += count[r - w];
+      if (r + w < rings_) s += sum[r + w], k += count[r + w];
+    }
+    if (k >= need) out->unknown_factor[r] = std::max(fixed, s / static_cast<float>(k));
+  }
+}
+
 float CostToGoal::factor(uint8_t cost) const {
   if (cost == map::kCostLethal) return p_.lethal_penalty_m > 0 ? p_.unknown_factor : 0.0f;
   if (cost == map::kCostUnknown) return p_.unknown_factor;
@@ -276,6 +313,8 @@ Status CostToGoal::solve(const uint8_t* map_cost, double centre_x_m, double cent
     done_[i] = 0;
   }
   if (clearance_rings_ > 0) inflate_walls(map_cost, out->map_cost);
+  guess_unknown(out);
+  for (int i = 0; i < n; ++i) f_[i] = factor_in(*out, i);
   heap_size_ = 0;
   const double gdx = goal_x_m - centre_x_m, gdy = goal_y_m - centre_y_m;
   const int goal_cell = map::cell_of_offset(tables_, static_cast<float>(gdx), static_cast<float>(gdy));
@@ -283,11 +322,11 @@ Status CostToGoal::solve(const uint8_t* map_cost, double centre_x_m, double cent
   if (goal_cell >= 0) {
     // The goal is where the mission says: its own cell is never a wall (a far cell is tens of
     // metres deep, and what the classifier saw somewhere in it does not make the waypoint lethal).
-    float f = factor(out->map_cost[goal_cell]);
     if (out->map_cost[goal_cell] == map::kCostLethal) {
-      f = p_.unknown_factor;
       out->map_cost[goal_cell] = map::kCostUnknown;
+      f_[goal_cell] = factor_in(*out, goal_cell);
     }
+    const float f = f_[goal_cell];
     heap_push_or_decrease(goal_cell, hypotf2(gdx - cx_[goal_cell], gdy - cy_[goal_cell]) * f);
   } else {
     const int outer = (rings_ - 1) * bins_;
@@ -310,7 +349,7 @@ Status CostToGoal::solve(const uint8_t* map_cost, double centre_x_m, double cent
     const float kc = key_[c];
     out->cost_m[c] = kc;
     ++settled;
-    const float fc = factor(out->map_cost[c]);
+    const float fc = f_[c];
     const float enter_c = entry_m(out->map_cost[c]);  // the robot goes from o into c
     const bool fav_c = favoured_[c] != 0;
     const int32_t* nb = nbr_ + static_cast<size_t>(c) * kCellNeighbours;
@@ -318,7 +357,7 @@ Status CostToGoal::solve(const uint8_t* map_cost, double centre_x_m, double cent
     for (int j = 0; j < kCellNeighbours; ++j) {
       const int o = nb[j];
       if (o < 0 || done_[o]) continue;
-      const float fo = factor(out->map_cost[o]);
+      const float fo = f_[o];
       if (fo <= 0) continue;
       const float along = fav_c && favoured_[o] ? 1.0f - p_.route_discount : 1.0f;
       heap_push_or_decrease(o, kc + nd[j] * 0.5f * (fc + fo) * along + enter_c);
@@ -382,7 +421,7 @@ float CostToGoal::cost_at(const CostToGoalResult& r, double x_m, double y_m) con
     if (r.goal_on_map) return kUnreachable;
     return hypotf2(r.goal_x_m - x_m, r.goal_y_m - y_m) * p_.outside_factor;
   }
-  const float f = factor(r.map_cost[c]);
+  const float f = factor_in(r, c);
   if (f <= 0) return kUnreachable;
   const double px = x_m - r.centre_x_m, py = y_m - r.centre_y_m;
   float best = kUnreachable;

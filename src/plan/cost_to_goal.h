@@ -34,6 +34,16 @@
 // rings whose cells are closer together than clearance_m need it; the map's own lethal cells are
 // the sources, so a wall the grid's reach softens keeps its inflation.
 //
+// Unknown like what is seen. With unknown_like_seen_cells > 0 an unknown cell's factor is not the
+// fixed unknown_factor but the mean factor of the known cells of its ring, widened ring by ring
+// either side until it holds at least that many (lethal cells counted at far_lethal_cost), never
+// below unknown_factor; rings that cannot gather that many keep unknown_factor. Why: far out the
+// classifier sees mostly trunks in a wood, and with unseen ground cheap every route swung out to
+// where the cameras had not looked (random:4, a straight trail: the cost at the robot went 258 ->
+// 810 in 25 s as the map filled, and the routes ran 15-20 m either side of the trail). Unseen
+// ground is guessed to be like the seen ground at that range; seen ground that is cheaper than
+// that still wins. The factors used are kept in the result (unknown_factor[ring]).
+//
 // Hysteresis. Two routes of nearly equal cost (round either end of a wall) make the field's
 // gradient flip from frame to frame as a few cells change, and the robot turns back and forth
 // between them. favour() marks the cells along the last route (walk_route) and their neighbours
@@ -77,6 +87,7 @@ struct CostToGoalParams {
   float clearance_m = 0.0f;      // cells whose centre is this close to a lethal cell's...
   float clearance_cost = 0.0f;   // ...cost at least this much (0: no clearance)
   float route_discount = 0.0f;   // the favoured route's edges cost this much less (0..0.5)
+  int unknown_like_seen_cells = 0;  // see "Unknown like what is seen" (0: unknown_factor everywhere)
 };
 
 // A point of a route down the cost-to-goal (map frame) and the cost there.
@@ -97,6 +108,7 @@ struct CostToGoalResult {
   float* cost_m = nullptr;       // [cells]: weighted metres to the goal, kUnreachable where none
   uint8_t* map_cost = nullptr;   // [cells]: the map's traversal cost it was solved on
   int settled = 0;               // cells Dijkstra settled
+  float unknown_factor[map::kMaxRings] = {};  // per ring: the factor an unknown cell was solved at
 };
 
 class CostToGoal {
@@ -131,8 +143,14 @@ class CostToGoal {
   // Marks the cells of the points (and their neighbours), on a map centred at (cx, cy), as the
   // favoured route of the next solve() (route_discount). The marks last for one solve.
   void favour(double centre_x_m, double centre_y_m, const RoutePoint* points, int n);
-  // Traversal factor of a map cost (0: impassable, a lethal cell when lethal_penalty_m is 0).
+  // Traversal factor of a map cost (0: impassable, a lethal cell when lethal_penalty_m is 0), an
+  // unknown cell at unknown_factor.
   float factor(uint8_t cost) const;
+  // The factor a result's cell was solved at (its ring's unknown factor for an unknown cell).
+  float factor_in(const CostToGoalResult& r, int cell) const {
+    const uint8_t cost = r.map_cost[cell];
+    return cost == map::kCostUnknown ? r.unknown_factor[cell / bins_] : factor(cost);
+  }
   // What entering a cell of this cost adds (lethal_penalty_m for a lethal cell, else 0).
   float entry_m(uint8_t cost) const { return cost == map::kCostLethal ? p_.lethal_penalty_m : 0.0f; }
 
@@ -152,6 +170,7 @@ class CostToGoal {
  private:
   uint8_t lethal_as(int cell) const;
   void inflate_walls(const uint8_t* map_cost, uint8_t* out) const;
+  void guess_unknown(CostToGoalResult* out) const;  // out->unknown_factor from out->map_cost
   void forget_favour();  // the marks last one solve, whichever way it ends
   void heap_push_or_decrease(int cell, float key);
   int heap_pop();
@@ -173,6 +192,7 @@ class CostToGoal {
   float* key_ = nullptr;
   uint8_t* done_ = nullptr;
   uint8_t* favoured_ = nullptr;  // [cells]: on the route favoured by the next solve
+  float* f_ = nullptr;           // [cells]: each cell's factor in the solve under way
   bool any_favoured_ = false;
   int heap_size_ = 0;
   int clearance_rings_ = 0;      // rings whose cells are small enough to need a clearance

@@ -61,7 +61,7 @@ TrajectoryScore ShortRangePlanner::score_one(const Trajectory& t, double x, doub
         if (cost == map::kCostLethal) {
           sc.map += p_.map_lethal_cost_per_cell;
         } else {
-          sc.map += p_.map_cost_per_cell * (goal.planner->factor(cost) - 1.0f);
+          sc.map += p_.map_cost_per_cell * (goal.planner->factor_in(*goal.result, mc) - 1.0f);
         }
       }
     }

@@ -60,13 +60,14 @@ struct DefaultSolver {
 };
 
 // The reference: every edge relaxed until a fixed point, from the same sources.
+// ring_unknown (optional): each ring's factor for an unknown cell, else p.unknown_factor.
 std::vector<float> brute_force(const CostToGoal& ctg, const uint8_t* cost, double cx, double cy, double gx, double gy,
-                               const CostToGoalParams& p) {
+                               const CostToGoalParams& p, const float* ring_unknown = nullptr) {
   const int n = ctg.cell_count();
   std::vector<double> d(n, 1e300);
-  auto factor = [&](uint8_t c) -> double {
+  auto factor_of = [&](uint8_t c, int cell) -> double {
     if (c == map::kCostLethal) return p.lethal_penalty_m > 0 ? p.unknown_factor : 0.0f;
-    if (c == map::kCostUnknown) return p.unknown_factor;
+    if (c == map::kCostUnknown) return ring_unknown ? ring_unknown[cell / ctg.bins()] : p.unknown_factor;
     return 1.0 + c / static_cast<double>(p.cost_scale);
   };
   const int goal_cell = map::cell_of_offset(ctg.tables(), static_cast<float>(gx - cx), static_cast<float>(gy - cy));
@@ -74,20 +75,20 @@ std::vector<float> brute_force(const CostToGoal& ctg, const uint8_t* cost, doubl
   if (goal_cell >= 0 && own[goal_cell] == map::kCostLethal) own[goal_cell] = map::kCostUnknown;
   cost = own.data();
   for (int c = 0; c < n; ++c) {
-    if (factor(cost[c]) <= 0) continue;
+    if (factor_of(cost[c], c) <= 0) continue;
     const double dx = gx - cx - ctg.cell_dx_m(c), dy = gy - cy - ctg.cell_dy_m(c);
-    if (goal_cell >= 0 && c == goal_cell) d[c] = std::hypot(dx, dy) * factor(cost[c]);
+    if (goal_cell >= 0 && c == goal_cell) d[c] = std::hypot(dx, dy) * factor_of(cost[c], c);
     if (goal_cell < 0 && c / ctg.bins() == ctg.rings() - 1) d[c] = std::hypot(dx, dy) * p.outside_factor;
   }
   for (bool changed = true; changed;) {
     changed = false;
     for (int c = 0; c < n; ++c) {
-      if (factor(cost[c]) <= 0) continue;
+      if (factor_of(cost[c], c) <= 0) continue;
       for (int j = 0; j < kCellNeighbours; ++j) {
         const int o = ctg.neighbours(c)[j];
-        if (o < 0 || factor(cost[o]) <= 0 || d[o] >= 1e300) continue;
+        if (o < 0 || factor_of(cost[o], o) <= 0 || d[o] >= 1e300) continue;
         const double enter_o = cost[o] == map::kCostLethal ? p.lethal_penalty_m : 0.0;
-        const double v = d[o] + ctg.neighbour_distance_m(c)[j] * 0.5 * (factor(cost[c]) + factor(cost[o])) + enter_o;
+        const double v = d[o] + ctg.neighbour_distance_m(c)[j] * 0.5 * (factor_of(cost[c], c) + factor_of(cost[o], o)) + enter_o;
         if (v < d[c] - 1e-9) {
           d[c] = v;
           changed = true;
@@ -121,7 +122,8 @@ void expect_dijkstra_equals_brute_force(const CostToGoalParams& p) {
     const double gx = trial % 2 ? rng.uniform(-4, 4) : rng.uniform(40, 60), gy = rng.uniform(-4, 4);
     const Status s = ctg.solve(cost.data(), 0.3, -0.2, gx, gy, 1, &r, &err);
     ASSERT_TRUE(s == Status::kOk || s == Status::kNoData) << err.message;
-    const std::vector<float> ref = brute_force(ctg, cost.data(), 0.3, -0.2, gx, gy, p);
+    const std::vector<float> ref =
+        brute_force(ctg, cost.data(), 0.3, -0.2, gx, gy, p, p.unknown_like_seen_cells > 0 ? r.unknown_factor : nullptr);
     int reachable = 0;
     for (int c = 0; c < ctg.cell_count(); ++c) {
       if (ref[c] >= kUnreachable) {
@@ -150,6 +152,73 @@ TEST(CostToGoal, DijkstraEqualsTheBruteForceReferenceWithFiniteLethalCells) {
 // A ring of lethal cells all round the robot (a wood's tree line seen from inside it): impassable,
 // the robot's cell is cut off; with a penalty it is reachable at the price of the cells crossed,
 // and an opening in the ring is still the way the cost runs.
+TEST(CostToGoal, DijkstraEqualsTheBruteForceReferenceWithUnknownLikeSeen) {
+  CostToGoalParams p;
+  p.unknown_like_seen_cells = 20;
+  expect_dijkstra_equals_brute_force(p);
+}
+
+// Unknown cells cost what the known cells of their range cost on average (lethal ones at
+// far_lethal_cost), found by widening ring by ring until enough are known; never less than
+// unknown_factor, and unknown_factor where not enough are known at all.
+TEST(CostToGoal, UnseenGroundIsGuessedLikeTheSeenGroundOfItsRange) {
+  CostToGoalParams p;
+  p.unknown_like_seen_cells = 180;
+  DefaultSolver s(p);
+  const int bins = s.ctg.bins(), ring = 50;  // a hyperbolic ring, ~12 m out
+  ASSERT_EQ(bins, 180);
+  std::vector<uint8_t> cost(s.ctg.cell_count(), map::kCostUnknown);
+  for (int b = 0; b < bins; ++b) cost[ring * bins + b] = b % 2 ? map::kCostLethal : 32;  // factors 8.9375, 2
+  ASSERT_EQ(s.solve(cost, 100, 0), Status::kOk);
+  const float mean = 0.5f * (2.0f + (1.0f + 254.0f / 32.0f));
+  for (int r : {0, ring - 1, ring, ring + 1, s.ctg.rings() - 1}) EXPECT_FLOAT_EQ(s.r.unknown_factor[r], mean) << "ring " << r;
+  // One known cell short of the need: every ring keeps the fixed factor.
+  cost[ring * bins] = map::kCostUnknown;
+  ASSERT_EQ(s.solve(cost, 100, 0), Status::kOk);
+  for (int r = 0; r < s.ctg.rings(); ++r) ASSERT_FLOAT_EQ(s.r.unknown_factor[r], p.unknown_factor) << "ring " << r;
+  // Ground cheaper than unknown_factor does not make unseen ground cheaper than that.
+  for (int b = 0; b < bins; ++b) cost[ring * bins + b] = 1;
+  ASSERT_EQ(s.solve(cost, 100, 0), Status::kOk);
+  EXPECT_FLOAT_EQ(s.r.unknown_factor[ring], p.unknown_factor);
+  // Off (the default), the fixed factor everywhere however much is seen.
+  DefaultSolver off(CostToGoalParams{});
+  for (int b = 0; b < bins; ++b) cost[ring * bins + b] = b % 2 ? map::kCostLethal : 32;
+  ASSERT_EQ(off.solve(cost, 100, 0), Status::kOk);
+  EXPECT_FLOAT_EQ(off.r.unknown_factor[ring], CostToGoalParams{}.unknown_factor);
+}
+
+// A trail seen as middling ground (factor 2.5) between walls that end 1 m out, unknown beyond
+// them, the goal 60 m down it: with a fixed, cheap unknown the route leaves the trail for the
+// ground nobody has seen; when unseen ground is guessed from what is seen there (mostly walls),
+// it keeps to the trail.
+TEST(CostToGoal, WithUnknownLikeSeenTheRouteKeepsToTheSeenTrail) {
+  for (int with = 0; with < 2; ++with) {
+    CostToGoalParams p;
+    if (with) p.unknown_like_seen_cells = 30;
+    DefaultSolver s(p);
+    std::vector<uint8_t> cost(s.ctg.cell_count(), map::kCostUnknown);
+    for (int c = 0; c < s.ctg.cell_count(); ++c) {
+      const float x = s.ctg.cell_dx_m(c), y = std::fabs(s.ctg.cell_dy_m(c));
+      if (x > -1.0f && x < 65.0f && y < 1.5f) cost[c] = 48;
+      else if (x > 4.0f && x < 65.0f && y < 2.5f) cost[c] = map::kCostLethal;
+    }
+    ASSERT_EQ(s.solve(cost, 60, 0), Status::kOk);
+    RoutePoint route[256];
+    bool stuck = true;
+    const int n = s.ctg.walk_route(s.r, 0, 0, 0.5, route, 256, &stuck);
+    ASSERT_GT(n, 20);
+    EXPECT_FALSE(stuck);
+    float widest = 0;
+    for (int i = 0; i < n; ++i) widest = std::max(widest, std::fabs(route[i].y_m));
+    if (with) {
+      EXPECT_LT(widest, 1.5f) << "left the trail";
+      EXPECT_GT(s.r.unknown_factor[60], 2.5f);
+    } else {
+      EXPECT_GT(widest, 2.5f) << "kept to the trail with unseen ground cheaper";
+    }
+  }
+}
+
 TEST(CostToGoal, AClosedRingOfLethalCellsCostsItsPenaltyInsteadOfCuttingTheRobotOff) {
   map::PolarGeometry g;
   Error err;
@@ -490,6 +559,10 @@ TEST(CostToGoal, ClearanceAndNearWallCostsOutOfRangeAreRefused) {
   p.route_discount = 0.6f;
   EXPECT_EQ(ctg.init(g, p, &err), Status::kInvalidArgument);
   EXPECT_NE(std::strstr(err.message, "route_discount"), nullptr) << err.message;
+  p = CostToGoalParams();
+  p.unknown_like_seen_cells = -1;
+  EXPECT_EQ(ctg.init(g, p, &err), Status::kInvalidArgument);
+  EXPECT_NE(std::strstr(err.message, "unknown_like_seen_cells"), nullptr) << err.message;
 }
 
 TEST(CostToGoal, BadInputIsRefused) {
