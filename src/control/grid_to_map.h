@@ -8,7 +8,8 @@
 // reaches obstacle_height_m (the planner's lethal height), ground when every seen cell is under
 // ground_height_m (its soft height) and no block beside it is an obstacle (a map cell is wider
 // than a block: ground labels sharing a thin wall's cell would outvote it), nothing otherwise or
-// when unseen. Points are in the vehicle frame (x ahead, y left), as the supervisor's are. No heap.
+// when unseen. Points are in the vehicle frame (x ahead, y left), as the supervisor's are. No heap;
+// each block's cells are read once (three rows of blocks at a time, on the stack).
 #pragma once
 
 #include <cstdint>
@@ -27,6 +28,7 @@ struct GridToMapParams {
 };
 
 constexpr int kMaxGridMapPoints = 6144;  // a 4 m disc of 0.1 m blocks is about 5000
+constexpr int kMaxGridMapBlocks = 64;    // blocks either way from the robot: radius_m past 64 block_m is not read
 
 // Writes up to max_points labels into out; returns how many.
 int grid_to_map_points(const plan::ObstacleGrid& grid, const msg::Pose2D& pose, uint64_t now_us,

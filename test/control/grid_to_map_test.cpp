@@ -3,7 +3,9 @@
 // grid never saw as nothing; and the map's cells there then say so.
 #include "control/grid_to_map.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -107,6 +109,91 @@ TEST(GridToMap, TheMapsCellsAtTheWallTurnLethal) {
   EXPECT_GT(lethal, 40);
   EXPECT_GT(ground, 1000);
   EXPECT_EQ(cost[m.cell_at(-6, 0)], map::kCostUnknown);  // the grid never saw it
+}
+
+// The reference: every block's height read where it is needed (the ground test re-reads the
+// eight beside it), in the same order.
+int reference_points(const plan::ObstacleGrid& grid, const msg::Pose2D& pose, uint64_t now_us,
+                     const GridToMapParams& p, std::vector<map::StereoPoint>* out) {
+  const double cell = grid.params().cell_m;
+  const int blocks = static_cast<int>(std::ceil(p.radius_m / p.block_m));
+  const int per_block = static_cast<int>(std::ceil(p.block_m / cell));
+  auto highest = [&](int bx, int by) {
+    float h = plan::ObstacleGrid::kUnknown;
+    for (int j = 0; j < per_block; ++j)
+      for (int i = 0; i < per_block; ++i)
+        h = std::max(h, grid.height_m(pose.x_m + bx * p.block_m + (i + 0.5) * cell,
+                                      pose.y_m + by * p.block_m + (j + 0.5) * cell, now_us));
+    return h;
+  };
+  for (int by = -blocks; by < blocks; ++by)
+    for (int bx = -blocks; bx < blocks; ++bx) {
+      const double dx = (bx + 0.5) * p.block_m, dy = (by + 0.5) * p.block_m;
+      if (dx * dx + dy * dy > p.radius_m * p.radius_m) continue;
+      const float h = highest(bx, by);
+      if (h == plan::ObstacleGrid::kUnknown) continue;
+      uint8_t label = msg::kObstacle;
+      if (h < p.obstacle_height_m) {
+        if (h >= p.ground_height_m) continue;
+        bool beside = false;
+        for (int j = -1; j <= 1; ++j)
+          for (int i = -1; i <= 1; ++i) beside = beside || ((i || j) && highest(bx + i, by + j) >= p.obstacle_height_m);
+        if (beside) continue;
+        label = msg::kGround;
+      }
+      const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+      out->push_back({static_cast<float>(c * dx + s * dy), static_cast<float>(-s * dx + c * dy), label});
+    }
+  return static_cast<int>(out->size());
+}
+
+// Scattered posts of every height over patchy ground, the robot anywhere and turned any way, and
+// blocks of one and of two grid cells: the same labels, in the same order, as the reference.
+TEST(GridToMap, EachBlockReadOnceGivesTheReferencesLabels) {
+  static plan::ObstacleGrid grid;
+  Error err;
+  ASSERT_EQ(grid.init(plan::ObstacleGridParams(), &err), Status::kOk) << err.message;
+  static map::StereoPoint pts[kMaxGridMapPoints];
+  uint32_t state = 12345;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * ((state >> 8) / 16777216.0);
+  };
+  for (int trial = 0; trial < 6; ++trial) {
+    const double sx = uniform(-20, 20), sy = uniform(-20, 20);
+    double post[120][3];
+    for (auto& q : post) q[0] = sx + uniform(-4.2, 4.2), q[1] = sy + uniform(-4.2, 4.2), q[2] = uniform(0.05, 0.6);
+    grid.clear();
+    grid.recentre(sx, sy);
+    for (int frame = 0; frame < 2; ++frame) {  // obstacles are confirmed by two frames
+      grid.begin_frame(sx, sy);
+      for (double y = sy - 4.5; y < sy + 4.5; y += 0.05)
+        for (double x = sx - 4.5; x < sx + 4.5; x += 0.05)
+          if (std::fmod(std::fabs(x * 7.3 + y * 3.1), 1.0) < 0.85) grid.add_point(x, y, 0.0f);  // patchy: gaps unseen
+      for (const auto& q : post)
+        for (float z = 0.05f; z <= q[2]; z += 0.05f) grid.add_point(q[0], q[1], z);
+      grid.commit_frame(5000000 + frame);
+    }
+    msg::Pose2D pose;
+    pose.x_m = sx + uniform(-0.3, 0.3);
+    pose.y_m = sy + uniform(-0.3, 0.3);
+    pose.yaw_rad = uniform(-3.1, 3.1);
+    GridToMapParams p;
+    if (trial % 2) p.block_m = 0.2f;
+    std::vector<map::StereoPoint> ref;
+    const int want = reference_points(grid, pose, 5000001, p, &ref);
+    const int got = grid_to_map_points(grid, pose, 5000001, p, pts, kMaxGridMapPoints);
+    ASSERT_EQ(got, want) << "trial " << trial;
+    int obstacles = 0;
+    for (int i = 0; i < got; ++i) {
+      ASSERT_EQ(pts[i].label, ref[i].label) << "trial " << trial << " point " << i;
+      ASSERT_FLOAT_EQ(pts[i].x_m, ref[i].x_m) << "trial " << trial << " point " << i;
+      ASSERT_FLOAT_EQ(pts[i].y_m, ref[i].y_m) << "trial " << trial << " point " << i;
+      obstacles += pts[i].label == msg::kObstacle;
+    }
+    EXPECT_GT(obstacles, 8) << "trial " << trial;  // lethal only when confirmed within 3 m
+    EXPECT_GT(got - obstacles, 100) << "trial " << trial;
+  }
 }
 
 TEST(GridToMap, NothingWithoutARadiusAndNeverMoreThanAsked) {
