@@ -34,6 +34,7 @@
 #include "map/polar_geometry.h"
 #include "platform/sim/course_map.h"
 #include "platform/sim/frame_files.h"
+#include "platform/sim/material.h"
 #include "platform/sim/sim_platform.h"
 
 namespace lagr::app {
@@ -66,6 +67,24 @@ struct RunTimes {
   StageTimes detector, planner, cycle, lr_stereo, lr_supervisor, lr_classifier, lr_map, lr_plan, lr_total;
 };
 
+// --trace 3's truth column: the world under a point of the loop's local frame, shifted by the
+// filter's position error (its heading error, a few degrees, is not undone). 'O' within 0.2 m of
+// a trunk, rock or fence; else the surface: g short grass, d dirt, v gravel, f forest floor,
+// T tall grass, s scrub.
+struct TruthAt {
+  const sim::SimWorld* world;
+  double dx_m, dy_m;
+};
+
+char truth_char(const void* ctx, double x_m, double y_m) {
+  const TruthAt& t = *static_cast<const TruthAt*>(ctx);
+  const float wx = static_cast<float>(x_m + t.dx_m), wy = static_cast<float>(y_m + t.dy_m);
+  if (t.world->obstacle_clearance_m(wx, wy, 1.0f) < 0.2f) return 'O';
+  static const char kSurface[] = "gdvfTs";
+  const int s = static_cast<int>(t.world->terrain().surface_at(wx, wy));
+  return s >= 0 && s < sim::kSurfaceCount ? kSurface[s] : '?';
+}
+
 int run_run(int argc, char** argv) {
   static const char* const kOptions[] = {"course", "long-range", "long-range-hz", "seed", "out", "max-time-s",
                                          "realtime", "snapshots", "trace", "log", "log-jpeg-quality", "log-sync",
@@ -80,7 +99,7 @@ int run_run(int argc, char** argv) {
   }
   if (args.positional_count() != 0) {
     fprintf(stderr, "usage: lagr run [--course NAME] [--long-range on|off] [--long-range-hz HZ] [--seed N] [--out DIR]\n"
-                    "                [--max-time-s S] [--realtime on|off] [--snapshots K]\n");
+                    "                [--max-time-s S] [--realtime on|off] [--snapshots K] [--trace 1|2|3]\n");
     return 2;
   }
   int seed = 1, snapshots = 10, trace = 0;
@@ -225,6 +244,10 @@ int run_run(int argc, char** argv) {
              rep.plan.straight_line_fallback);
     }
     if (trace && rep.long_range_ran) print_route_trace(loop, rep);
+    if (trace >= 3 && rep.long_range_ran) {
+      const TruthAt at{&sp.world(), robot.truth().x_m - rep.pose_local.x_m, robot.truth().y_m - rep.pose_local.y_m};
+      print_map_trace(loop, rep, truth_char, &at);
+    }
     if (rep.frame) {
       times.detector.add(rep.detector_ms);
       times.planner.add(rep.planner_ms);

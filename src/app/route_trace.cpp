@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "map/cost_model.h"
+
 namespace lagr::app {
 
 void print_route_trace(const control::DrivingLoop& loop, const control::CycleReport& rep) {
@@ -24,6 +26,41 @@ void print_route_trace(const control::DrivingLoop& loop, const control::CycleRep
   for (int i = kEvery - 1; i < n; i += kEvery) printf(" (%.0f,%.0f:%.0f)", route[i].x_m, route[i].y_m, route[i].cost_m);
   if (stuck) printf(" stuck");
   printf("\n");
+}
+
+namespace {
+
+char cost_char(uint8_t m) {
+  if (m == map::kCostUnknown) return '.';
+  if (m == map::kCostLethal) return '#';
+  return static_cast<char>('0' + m / 26);
+}
+
+}  // namespace
+
+void print_map_trace(const control::DrivingLoop& loop, const control::CycleReport& rep, TruthCellFn truth,
+                     const void* ctx) {
+  const plan::CostToGoalResult* f = loop.goal_field();
+  if (f == nullptr) return;
+  const plan::CostToGoal& ctg = loop.long_range().cost_to_goal();
+  const map::PolarMap& m = loop.long_range().map();
+  constexpr int kHalf = 12;  // cells of 0.5 m either side
+  constexpr double kCellM = 0.5;
+  const double x0 = rep.pose_local.x_m, y0 = rep.pose_local.y_m;
+  for (int j = kHalf; j >= -kHalf; --j) {
+    char row[3][2 * kHalf + 2];
+    for (int i = -kHalf; i <= kHalf; ++i) {
+      const double x = x0 + i * kCellM, y = y0 + j * kCellM;
+      const int c = ctg.cell_of_point(*f, x, y);
+      char* at[3] = {&row[0][i + kHalf], &row[1][i + kHalf], &row[2][i + kHalf]};
+      *at[0] = c < 0 ? ' ' : cost_char(m.cost(c, rep.t_us));
+      *at[1] = c < 0 ? ' ' : cost_char(f->map_cost[c]);
+      *at[2] = truth ? truth(ctx, x, y) : ' ';
+      if (i == 0 && j == 0) *at[0] = *at[1] = *at[2] = '@';
+    }
+    for (char* r : row) r[2 * kHalf + 1] = '\0';
+    printf("map t=%.1f y=%+.1f  %s  %s  %s\n", rep.t_us * 1e-6, y0 + j * kCellM, row[0], row[1], row[2]);
+  }
 }
 
 }  // namespace lagr::app

@@ -13,4 +13,15 @@ namespace lagr::app {
 
 void print_route_trace(const control::DrivingLoop& loop, const control::CycleReport& rep);
 
+// `lagr run --trace 3`: the map about the robot after each long-range frame, 12.5 m square at
+// 0.5 m, north up, the robot '@', three blocks side by side: the map's costs, the planner's view
+// of them (walls grown, the clearance band, lethal cells counted as dear ground near the robot and
+// far out), and, when truth is given, what is really there:
+//   map t=T y=Y  MAP  PLANNER  TRUTH
+// A map cell is '.' unknown, '#' lethal, 0-9 its cost in 26s (1..254). truth(ctx, x, y) answers for
+// a point of the loop's local frame (the simulator shifts it by its own pose error).
+using TruthCellFn = char (*)(const void* ctx, double x_local_m, double y_local_m);
+void print_map_trace(const control::DrivingLoop& loop, const control::CycleReport& rep, TruthCellFn truth,
+                     const void* ctx);
+
 }  // namespace lagr::app

@@ -1,0 +1,86 @@
+// `lagr run --trace 3`: the map about the robot after each long-range frame (app/route_trace.h),
+// read from a real simulated run of the lagr binary built beside this test.
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "test/support/built_lagr.h"
+#include "test/support/test_util.h"
+
+namespace lagr::app {
+namespace {
+
+constexpr int kSide = 25;  // 12.5 m at 0.5 m
+
+struct MapBlock {
+  std::vector<std::string> map, planner, truth;
+};
+
+// Every block of `map t=` rows in the output, split into its three columns.
+std::vector<MapBlock> map_blocks(const std::string& out) {
+  std::vector<MapBlock> blocks;
+  std::string last_t;
+  size_t at = 0;
+  while ((at = out.find("\nmap t=", at)) != std::string::npos) {
+    const size_t end = out.find('\n', at + 1);
+    const std::string line = out.substr(at + 1, end - at - 1);
+    at = end;
+    const std::string t = line.substr(0, line.find(' ', 4));
+    if (t != last_t) blocks.emplace_back();
+    last_t = t;
+    const size_t cols = line.find("  ");
+    if (cols == std::string::npos || line.size() < cols + 2 + 3 * kSide + 4) continue;
+    const std::string body = line.substr(cols + 2);
+    blocks.back().map.push_back(body.substr(0, kSide));
+    blocks.back().planner.push_back(body.substr(kSide + 2, kSide));
+    blocks.back().truth.push_back(body.substr(2 * kSide + 4, kSide));
+  }
+  return blocks;
+}
+
+TEST(RunMapTrace, ShowsTheMapThePlannersViewAndTheTruthAboutTheRobot) {
+  if (!testing::file_exists(testing::built_lagr_path())) GTEST_SKIP() << testing::built_lagr_path() << " is not built";
+  const std::string dir = testing::scratch_dir("run_map_trace");
+  const int rc = testing::exec_built_lagr({"run", "--max-time-s", "2", "--trace", "3", "--snapshots", "0", "--out", dir},
+                                          dir + "/out.txt");
+  ASSERT_EQ(rc, 1) << testing::read_file(dir + "/out.txt");  // 1: the goal is not reached in 2 s
+  const std::vector<MapBlock> blocks = map_blocks(testing::read_file(dir + "/out.txt"));
+  // 2 s at the default 2 Hz: a block after each long-range frame.
+  ASSERT_GE(blocks.size(), 3u);
+  for (const MapBlock& b : blocks) {
+    ASSERT_EQ(b.map.size(), static_cast<size_t>(kSide));
+    ASSERT_EQ(b.truth.size(), static_cast<size_t>(kSide));
+    EXPECT_EQ(b.map[kSide / 2][kSide / 2], '@');
+    EXPECT_EQ(b.planner[kSide / 2][kSide / 2], '@');
+    EXPECT_EQ(b.truth[kSide / 2][kSide / 2], '@');
+  }
+  // wooded-path starts on its trail (dirt) in a patch of short grass, scrub walls ahead.
+  const MapBlock& last = blocks.back();
+  int dirt = 0, grass = 0, scrub = 0, known = 0, grown = 0;
+  for (int j = 0; j < kSide; ++j) {
+    for (int i = 0; i < kSide; ++i) {
+      const char t = last.truth[j][i], m = last.map[j][i], p = last.planner[j][i];
+      dirt += t == 'd';
+      grass += t == 'g';
+      scrub += t == 's';
+      known += m != '.' && m != '@' && m != ' ';
+      // The planner's view only adds to the map: walls grow, the clearance band costs more.
+      if (m != '@' && m != ' ') {
+        if (m == '#') {
+          EXPECT_TRUE(p == '#' || p == '9') << "a wall the planner lost at row " << j << " col " << i;
+        }
+        grown += p == '#' && m != '#';
+      }
+    }
+  }
+  EXPECT_GT(dirt, 5);
+  EXPECT_GT(grass, 20);
+  EXPECT_GT(scrub, 5);
+  EXPECT_GT(known, 20) << "two seconds of stereo leave the map empty about the robot";
+  EXPECT_GT(grown, 0) << "no wall grew in the planner's view";
+}
+
+}  // namespace
+}  // namespace lagr::app
