@@ -30,7 +30,9 @@ Status RunFarFieldScore::add(const control::DrivingLoop& loop, const control::Lo
   if (vision.frames() == scored_frames_) return Status::kOk;
   scored_frames_ = vision.frames();
   const int head = vision.last_head();
-  const stereo::StereoSupervisor& sup = loop.long_range().supervisor(head);
+  // The loop's supervisor still holds the frame the vision just learnt from (the same head).
+  const stereo::StereoSupervisor& sup = loop.long_range().supervisor();
+  if (loop.long_range().supervisor_head() != head) return Status::kOk;
   Status s = sup.label_windows(rects_[head], checks_[head], 1.0f, labels_, err);
   if (s != Status::kOk) return s;
   return score_.add_frame(head, pose, vision.vision(head), vision.last_frame(), labels_, checks_[head], classes,

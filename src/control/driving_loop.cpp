@@ -66,6 +66,7 @@ Status DrivingLoop::init(const DrivingLoopParams& p, const LoopDevices& d, const
   }
   long_range_period_us_ = static_cast<uint64_t>(std::llround(1e6 / p.long_range_hz));
   next_long_range_us_ = 0;
+  long_range_head_ = 0;
   if (p.long_range && p.threaded_long_range) {
     if (p.long_range_nice < 0 || p.long_range_nice > 19)
       return fail(err, Status::kInvalidArgument, "driving loop: long_range_nice = %d is outside 0..19",
@@ -219,11 +220,15 @@ void DrivingLoop::take_worker_results(uint64_t now_us, CycleReport* r) {
     dev_.schedule->adopted(*this, rep.frame, new_field ? field_.front().frame : 0, rep.digest, now_us);
 }
 
+bool DrivingLoop::long_range_turn(int head, uint64_t now_us) const {
+  return dev_.head_count < 2 || head == long_range_head_ || now_us >= next_long_range_us_ + long_range_period_us_ / 2;
+}
+
 // The governor: a due frame goes to the worker only if it is idle; otherwise it is skipped and
 // counted, and the first pair after the worker goes idle is handed over instead.
 void DrivingLoop::hand_to_worker(int head, const platform::StereoFrame& frame, uint64_t now_us, CycleReport* r) {
   if (!worker_started_ && !inline_worker_) return;  // stopped: the short range carries on alone
-  const bool due = now_us >= next_long_range_us_;
+  const bool due = now_us >= next_long_range_us_ && long_range_turn(head, now_us);
   if (!due && !long_range_owed_) return;
   if (due) {
     while (next_long_range_us_ <= now_us) next_long_range_us_ += long_range_period_us_;
@@ -259,6 +264,7 @@ void DrivingLoop::hand_to_worker(int head, const platform::StereoFrame& frame, u
   job_.cpu_ms = cpu_ms_;
   reset_pending_ = false;
   job_.frame = ++long_range_frames_;
+  long_range_head_ = (head + 1) % dev_.head_count;
   r->long_range_ran = true;
   worker_busy_.store(true, std::memory_order_relaxed);
   if (dev_.schedule != nullptr) dev_.schedule->handed(job_.frame, now_us);
@@ -462,7 +468,8 @@ Status DrivingLoop::step(CycleReport* r, Error* err) {
       pending_valid_ = false;
       r->long_range_published = true;
     }
-    if (r->frame && localised && now >= next_long_range_us_) {
+    if (r->frame && localised && now >= next_long_range_us_ && long_range_turn(head, now)) {
+      long_range_head_ = (head + 1) % dev_.head_count;
       if (pending_valid_) {  // never happens at latency = period, but a late frame must not be lost twice
         field_.publish();
         pending_valid_ = false;

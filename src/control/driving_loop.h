@@ -16,7 +16,9 @@
 //   4. short range: the half-resolution obstacle detector into the grid, then the planner over
 //      the maneuvers against the grid and the newest published cost-to-goal (long range on) or
 //      the straight line to the goal (off);
-//   5. long range, when due: the long-range frame on this pair (with the short-range grid's view
+//   5. long range, when due and this head's turn (the heads take turns: at 2 Hz on 20 pairs a second
+//      every due frame used to land on head 0, and the right head never reached the map; a head
+//      that has not come half a period after the due time loses its turn): the long-range frame on this pair (with the short-range grid's view
 //      of the 4 m round the robot as labels for the map, grid_to_map.h), its result published after one
 //      long-range period (the latency the threaded robot loop has at worst); lockstep, so a run is
 //      deterministic;
@@ -280,6 +282,8 @@ class DrivingLoop {
   void publish_held(bool field, bool report);
   void take_worker_results(uint64_t now_us, CycleReport* r);
   void hand_to_worker(int head, const platform::StereoFrame& frame, uint64_t now_us, CycleReport* r);
+  // Whether a pair of `head` may be the due long-range frame at now_us (step 5).
+  bool long_range_turn(int head, uint64_t now_us) const;
   void update_goal(CycleReport* r);
   double now_ms() const { return cpu_ms_ ? cpu_ms_() : 0.0; }
 
@@ -311,6 +315,7 @@ class DrivingLoop {
   bool have_field_ = false;
   uint64_t next_long_range_us_ = 0;
   uint64_t long_range_period_us_ = 0;
+  int long_range_head_ = 0;  // whose turn the next due long-range frame is
   uint64_t long_range_frames_ = 0;
   uint64_t cycles_ = 0;
   int next_head_ = 0;

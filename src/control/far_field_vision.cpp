@@ -14,7 +14,9 @@ Status LongRangeVisionClassifier::init(const StereoCalib* calibs, int heads, con
   for (int i = 0; i < heads; ++i) {
     // One head at a time (process()), so heads of one image size share the per-frame scratch.
     const bool same_size = i > 0 && calibs[i].width_px == calibs[0].width_px && calibs[i].height_px == calibs[0].height_px;
-    if ((s = vision_[i].init(calibs[i], params, weights, &pool_, err, same_size ? &vision_[0] : nullptr)) != Status::kOk)
+    // ...and one online classifier: every head's labels teach it, every head's windows use it.
+    if ((s = vision_[i].init(calibs[i], params, weights, &pool_, err, same_size ? &vision_[0] : nullptr,
+                             i > 0 ? &vision_[0] : nullptr)) != Status::kOk)
       return s;
     // A first ground (the calibration's) so the windows exist before the first plane is fitted.
     if ((s = vision_[i].set_ground_from_calib(err)) != Status::kOk) return s;

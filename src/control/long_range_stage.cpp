@@ -20,8 +20,13 @@ Status LongRangeStage::init(const StereoCalib* calibs, int heads, const map::Pol
     if (calibs[i].width_px != width_ || calibs[i].height_px != height_)
       return fail(err, Status::kInvalidArgument, "long-range stage: head %d is %dx%d, head 0 %dx%d", i,
                   calibs[i].width_px, calibs[i].height_px, width_, height_);
-    if ((s = supervisor_[i].init(calibs[i], p.supervisor, err)) != Status::kOk) return s;
+    calibs_[i] = calibs[i];
   }
+  // One supervisor for every head: each calibration is checked here, head 0's is left set.
+  if ((s = supervisor_.init(calibs[0], p.supervisor, err)) != Status::kOk) return s;
+  for (int i = heads - 1; i >= 0; --i)
+    if ((s = supervisor_.set_camera(calibs[i], err)) != Status::kOk) return s;
+  supervisor_head_ = 0;
   if ((s = matcher_.init(width_, height_, p.num_disp, stereo::StereoParams(), err)) != Status::kOk) return s;
   if ((s = map_.init(geometry, p.map, err)) != Status::kOk) return s;
   if ((s = ctg_.init(geometry, p.cost_to_goal, err)) != Status::kOk) return s;
@@ -78,7 +83,11 @@ Status LongRangeStage::process(int head, ConstImageU8 left, ConstImageU8 right, 
   const double t1 = now_ms();
 
   // 2. The supervisor: plane and window labels (a frame without stereo labels nothing).
-  stereo::StereoSupervisor& sup = supervisor_[head];
+  stereo::StereoSupervisor& sup = supervisor_;
+  if (head != supervisor_head_) {
+    if ((rs = sup.set_camera(calibs_[head], err)) != Status::kOk) return rs;
+    supervisor_head_ = head;
+  }
   Error sup_err;
   const Status ss = sup.process_disparity(disparity_, now_us, &sup_err);
   s.verdict = sup.frame().verdict;

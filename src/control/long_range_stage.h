@@ -44,6 +44,9 @@ constexpr float kNearLethalCost = 254.0f;
 constexpr float kInflateM = 0.4f;
 constexpr float kClearanceM = 0.7f;
 constexpr float kClearanceCost = 96.0f;
+// ...into unseen ground only: a trail's seen ground stays open beside a stray wall cell
+// (cost_to_goal.h, "inflate_unseen_only").
+constexpr bool kInflateUnseenOnly = false;
 // Past 60 m a lethal cell costs 254 instead: cells there are 10-70 m deep, their verdicts the
 // classifier's, and a ring of "trees" round the goal 100 m off otherwise left the whole map
 // without a route (Dijkstra settled 4-30 cells; measured on wooded-path at x = 36-44 m).
@@ -67,6 +70,7 @@ inline plan::CostToGoalParams far_map_cost_to_goal_params() {
   p.inflate_m = kInflateM;
   p.clearance_m = kClearanceM;
   p.clearance_cost = kClearanceCost;
+  p.inflate_unseen_only = kInflateUnseenOnly;
   p.far_lethal_from_m = kFarLethalFromM;
   p.route_discount = kRouteDiscount;
   p.unknown_like_seen_cells = kUnknownLikeSeenCells;
@@ -131,7 +135,10 @@ class LongRangeStage {
   plan::GroundEstimate ground() const { return ground_; }
   const map::PolarMap& map() const { return map_; }
   const plan::CostToGoal& cost_to_goal() const { return ctg_; }
-  const stereo::StereoSupervisor& supervisor(int head) const { return supervisor_[head]; }
+  // The supervisor of the last frame, whichever head it was (the heads take turns with one: its
+  // cell grids and integral images are 4.8 MiB).
+  const stereo::StereoSupervisor& supervisor() const { return supervisor_; }
+  int supervisor_head() const { return supervisor_head_; }
   ConstImageU16 disparity() const { return disparity_; }
   const stereo::WindowRect* windows() const { return rects_; }
   const stereo::WindowLabel* labels() const { return labels_; }
@@ -144,7 +151,9 @@ class LongRangeStage {
   int heads_ = 0;
   int width_ = 0, height_ = 0;
   stereo::StereoMatcher matcher_;
-  stereo::StereoSupervisor supervisor_[kMaxLongRangeHeads];
+  stereo::StereoSupervisor supervisor_;
+  StereoCalib calibs_[kMaxLongRangeHeads];
+  int supervisor_head_ = 0;  // whose camera supervisor_ has
   map::PolarMap map_;
   plan::CostToGoal ctg_;
   FarFieldClassifier* classifier_ = nullptr;

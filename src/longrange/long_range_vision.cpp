@@ -6,7 +6,7 @@ namespace lagr::longrange {
 
 Status LongRangeVision::init(const StereoCalib& calib, const LongRangeParams& params,
                              const features::DbnWeights& weights, ImagePool* pool, Error* err,
-                             const LongRangeVision* scratch_from) {
+                             const LongRangeVision* scratch_from, LongRangeVision* classifier_from) {
   if (ready_) return fail(err, Status::kInvalidArgument, "long-range vision: init called twice");
   if (!(params.min_coverage >= 0 && params.min_coverage <= 1) ||
       !(params.min_label_confidence >= 0 && params.min_label_confidence <= 1)) {
@@ -19,7 +19,13 @@ Status LongRangeVision::init(const StereoCalib& calib, const LongRangeParams& pa
       Status::kOk)
     return s;
   if ((s = features_.init(pyramid_, weights, pool, err)) != Status::kOk) return s;
-  if ((s = classifier_.init(params.classifier, err)) != Status::kOk) return s;
+  if (classifier_from != nullptr) {
+    if (!classifier_from->ready_)
+      return fail(err, Status::kInvalidArgument, "long-range vision: the classifier to share is not initialised");
+    classifier_ = classifier_from->classifier_;
+  } else if ((s = own_classifier_.init(params.classifier, err)) != Status::kOk) {
+    return s;
+  }
   void* mem = nullptr;
   if ((s = pool->alloc_raw(sizeof(WindowOutput) * pyramid_.window_count(), &mem, err)) != Status::kOk) return s;
   out_ = static_cast<WindowOutput*>(mem);
@@ -55,7 +61,7 @@ void LongRangeVision::learn(const WindowLabel* labels, uint64_t now_us, LongRang
     out_[w].label = labels ? labels[w].label : msg::kUnlabelled;
     out_[w].trained = false;
     // Every window the frame classifies feeds the input statistics, labelled or not.
-    if (pyramid_.window(w).coverage >= params_.min_coverage) classifier_.observe(features_.features(w));
+    if (pyramid_.window(w).coverage >= params_.min_coverage) classifier_->observe(features_.features(w));
   }
   if (labels) {
     for (int w = 0; w < n; ++w) {
@@ -63,11 +69,11 @@ void LongRangeVision::learn(const WindowLabel* labels, uint64_t now_us, LongRang
       if (l.label >= msg::kTerrainClassCount) continue;
       ++frame->labelled;
       if (pyramid_.window(w).coverage < params_.min_coverage || l.confidence < params_.min_label_confidence) continue;
-      out_[w].trained = classifier_.add_sample(features_.features(w), l.label, now_us);
+      out_[w].trained = classifier_->add_sample(features_.features(w), l.label, now_us);
       frame->trained += out_[w].trained ? 1 : 0;
     }
   }
-  frame->train_kl = classifier_.train();
+  frame->train_kl = classifier_->train();
 }
 
 void LongRangeVision::classify(LongRangeFrame* frame) {
@@ -75,7 +81,7 @@ void LongRangeVision::classify(LongRangeFrame* frame) {
   for (int w = 0; w < n; ++w) {
     WindowOutput& o = out_[w];
     const PyramidWindow& win = pyramid_.window(w);
-    classifier_.predict(features_.features(w), o.q, o.energy);
+    classifier_->predict(features_.features(w), o.q, o.energy);
     o.classified = win.on_ground && win.coverage >= params_.min_coverage;
     int best = 0;
     for (int c = 1; c < msg::kTerrainClassCount; ++c) best = o.q[c] > o.q[best] ? c : best;

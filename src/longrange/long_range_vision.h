@@ -75,9 +75,13 @@ class LongRangeVision {
   // `scratch_from`, when given, is an initialised vision of the same image size whose per-frame
   // scratch (the pyramid's summed-area table) this one uses too: the two must never process() at
   // once (LongRangeVisionClassifier runs one head at a time).
+  // `classifier_from`, when given, is an initialised vision whose online classifier this one learns
+  // into and classifies with: the robot's heads see one terrain, and the paper has one classifier
+  // (with one each, each head learnt from half the frames). Its parameters are the ones used.
   // @retval kOk, kInvalidArgument (calibration, parameters, weights, scratch_from), kOutOfMemory
   Status init(const StereoCalib& calib, const LongRangeParams& params, const features::DbnWeights& weights,
-              ImagePool* pool, Error* err, const LongRangeVision* scratch_from = nullptr);
+              ImagePool* pool, Error* err, const LongRangeVision* scratch_from = nullptr,
+              LongRangeVision* classifier_from = nullptr);
 
   // The ground the pyramid is levelled on: a plane in the vehicle frame (normal up, normal . p =
   // offset_m), as the supervisor fits it. Places the windows (their boxes and ground points).
@@ -94,8 +98,8 @@ class LongRangeVision {
   const PyramidWindow* windows() const { return pyramid_.windows(); }
   const DistancePyramid& pyramid() const { return pyramid_; }
   const WindowFeatures& features() const { return features_; }
-  const OnlineClassifier& classifier() const { return classifier_; }
-  OnlineClassifier& classifier() { return classifier_; }
+  const OnlineClassifier& classifier() const { return *classifier_; }
+  OnlineClassifier& classifier() { return *classifier_; }
   const LevelledView& view() const { return view_; }
   const StereoCameraModel& model() const { return model_; }
   const WindowOutput* outputs() const { return out_; }
@@ -113,7 +117,8 @@ class LongRangeVision {
   LongRangeParams params_;
   DistancePyramid pyramid_;
   WindowFeatures features_;
-  OnlineClassifier classifier_;
+  OnlineClassifier own_classifier_;
+  OnlineClassifier* classifier_ = &own_classifier_;  // own_classifier_, or another head's
   WindowOutput* out_ = nullptr;
   bool ready_ = false, grounded_ = false;
 };

@@ -187,7 +187,8 @@ void CostToGoal::inflate_walls(const uint8_t* map_cost, uint8_t* out) const {
           if (out[o] == map::kCostLethal) continue;
           const float dx = cx_[o] - cx_[c], dy = cy_[o] - cy_[c];
           const float d2 = dx * dx + dy * dy;
-          const uint8_t want = d2 <= i2 ? lethal_as(o) : (d2 <= c2 ? floor_cost : map::kCostUnknown);
+          const bool grow = d2 <= i2 && !(p_.inflate_unseen_only && map_cost[o] != map::kCostUnknown);
+          const uint8_t want = grow ? lethal_as(o) : (d2 <= c2 ? floor_cost : map::kCostUnknown);
           if (want != map::kCostUnknown && (out[o] == map::kCostUnknown || out[o] < want)) out[o] = want;
         }
       }

@@ -33,6 +33,12 @@
 // least clearance_cost (a route that grazes a wall would pull the short range into it). Only the
 // rings whose cells are closer together than clearance_m need it; the map's own lethal cells are
 // the sources, so a wall the grid's reach softens keeps its inflation.
+// With inflate_unseen_only, a wall grows into unknown cells only: a cell the cameras saw as
+// ground keeps its cost (at least clearance_cost) however near a wall it lies. Why: the stereo
+// supervisor places a scrub face's foot a metre short now and then, and a single such "obstacle"
+// cell on a trail's margin, grown by 0.4 m, cut a 1.8 m trail (wooded-path's left bend, the map
+// of `lagr run --trace 3`); the gaps between a speckled wall's cells, which the growth is for,
+// are unseen ground.
 //
 // Unknown like what is seen. With unknown_like_seen_cells > 0 an unknown cell's factor is not the
 // fixed unknown_factor but the mean factor of the known cells of its ring, widened ring by ring
@@ -86,6 +92,7 @@ struct CostToGoalParams {
   float inflate_m = 0.0f;        // cells whose centre is this close to a lethal cell's are lethal too
   float clearance_m = 0.0f;      // cells whose centre is this close to a lethal cell's...
   float clearance_cost = 0.0f;   // ...cost at least this much (0: no clearance)
+  bool inflate_unseen_only = false;  // walls grow into unknown cells only (see above)
   float route_discount = 0.0f;   // the favoured route's edges cost this much less (0..0.5)
   int unknown_like_seen_cells = 0;  // see "Unknown like what is seen" (0: unknown_factor everywhere)
 };

@@ -28,7 +28,6 @@ Status PointGrid::init(const StereoCameraModel& model, const PointGridParams& pa
   height_ = c.height_px;
   cols_ = (width_ - params.stride_px / 2 + params.stride_px - 1) / params.stride_px;
   rows_ = (height_ - params.stride_px / 2 + params.stride_px - 1) / params.stride_px;
-  fb_ = c.fx_px * c.baseline_m;
   const size_t cells = static_cast<size_t>(cols_) * rows_;
   const size_t bytes = (3 * static_cast<size_t>(width_ + height_) + 3 * cells) * sizeof(float) + cells +
                        6 * (kRowPadBytes + kImageAlignBytes);
@@ -45,6 +44,25 @@ Status PointGrid::init(const StereoCameraModel& model, const PointGridParams& pa
   y_ = static_cast<float*>(p[3]);
   z_ = static_cast<float*>(p[4]);
   valid_ = static_cast<uint8_t*>(p[5]);
+  set_rays(model);
+  ready_ = true;
+  return Status::kOk;
+}
+
+Status PointGrid::set_camera(const StereoCameraModel& model, Error* err) {
+  if (!ready_) return fail(err, Status::kInvalidArgument, "point grid: not initialised");
+  const StereoCalib& c = model.calib();
+  if (c.width_px != width_ || c.height_px != height_) {
+    return fail(err, Status::kInvalidArgument, "point grid: a %dx%d camera for a grid of %dx%d", c.width_px, c.height_px,
+                width_, height_);
+  }
+  set_rays(model);
+  return Status::kOk;
+}
+
+void PointGrid::set_rays(const StereoCameraModel& model) {
+  const StereoCalib& c = model.calib();
+  fb_ = c.fx_px * c.baseline_m;
   // ray(u, v) = R * ((u - cx) / fx, (v - cy) / fy, 1) splits into a column and a row term.
   const Eigen::Matrix3d R = model.T_vehicle_from_camera().linear();
   for (int u = 0; u < width_; ++u) {
@@ -57,8 +75,6 @@ Status PointGrid::init(const StereoCameraModel& model, const PointGridParams& pa
   }
   const Eigen::Vector3d t = model.T_vehicle_from_camera().translation();
   for (int k = 0; k < 3; ++k) origin_[k] = static_cast<float>(t[k]);
-  ready_ = true;
-  return Status::kOk;
 }
 
 Status PointGrid::check_input(ConstImageU16 img, const char* what, Error* err) const {

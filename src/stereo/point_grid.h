@@ -33,6 +33,10 @@ class PointGrid {
 
   // @retval kOk, kInvalidArgument (bad params, already initialised), kOutOfMemory
   Status init(const StereoCameraModel& model, const PointGridParams& params, Error* err);
+  // Another camera of the same image size (a second head sharing this grid's buffers): its rays
+  // from now on. No heap.
+  // @retval kOk, kInvalidArgument (not initialised, another image size)
+  Status set_camera(const StereoCameraModel& model, Error* err);
 
   // disparity_q8: 1 channel, the calibration's size.
   // @retval kOk (valid_count() may be 0), kInvalidArgument (size or channels differ, not initialised)
@@ -61,6 +65,7 @@ class PointGrid {
  private:
   template <typename DepthOf>
   void fill(ConstImageU16 src, DepthOf depth_of);
+  void set_rays(const StereoCameraModel& model);
   Status check_input(ConstImageU16 img, const char* what, Error* err) const;
 
   ImagePool pool_;

@@ -108,6 +108,21 @@ Status StereoSupervisor::init(const StereoCalib& calib, const SupervisorParams& 
   return Status::kOk;
 }
 
+Status StereoSupervisor::set_camera(const StereoCalib& calib, Error* err) {
+  if (!ready_) return fail(err, Status::kInvalidArgument, "stereo supervisor: not initialised");
+  if (calib.width_px != model_.calib().width_px || calib.height_px != model_.calib().height_px) {
+    return fail(err, Status::kInvalidArgument, "stereo supervisor: a %dx%d camera for one of %dx%d", calib.width_px,
+                calib.height_px, model_.calib().width_px, model_.calib().height_px);
+  }
+  StereoCameraModel model;
+  Status s = model.init(calib, err);
+  if (s != Status::kOk) return s;
+  if ((s = grid_.set_camera(model, err)) != Status::kOk) return s;
+  model_ = model;
+  frame_ = SupervisorFrame();
+  return Status::kOk;
+}
+
 const GroundPlane& StereoSupervisor::ground() const {
   return frame_.plane_count > 0 ? frame_.planes[0] : calibrated_ground_;
 }

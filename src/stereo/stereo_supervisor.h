@@ -141,6 +141,10 @@ class StereoSupervisor {
   // @retval kOk, kInvalidArgument (calibration or a parameter out of range; the message names
   //         it), kOutOfMemory
   Status init(const StereoCalib& calib, const SupervisorParams& params, Error* err);
+  // Another camera of the same image size from now on: two heads take turns with one supervisor
+  // and its buffers (nothing of a frame outlives the next). Forgets the last frame. No heap.
+  // @retval kOk, kInvalidArgument (not initialised, a bad calibration or another image size)
+  Status set_camera(const StereoCalib& calib, Error* err);
 
   // One frame. disparity_q8 / depth: 1 channel, the calibration's size (see point_grid.h).
   // @retval kOk

@@ -17,10 +17,12 @@ namespace {
 
 // The budget a short simulated run's peak must stay under (MiB), simulated world and cameras
 // included: 3 simulated seconds touch nearly all a run will (a whole run adds a few MiB as the
-// classifier rings fill). Measured 2026-12-18: wooded-path 76.2, cul-de-sac 83.0 (long range on).
+// classifier rings fill). Measured 2026-12-22, since both heads feed the long range (the second
+// head's pyramid and classifier rings are now touched; the heads share one stereo supervisor):
+// wooded-path 76.8, cul-de-sac 84.5 (long range on).
 // The goal is 64 MiB; README "What falls short" says what is left.
 constexpr double kRunPeakBudgetMib = 86.0;
-// The controller's and the run's share (everything after the simulator's start-up): 31.3 and 30.5.
+// The controller's and the run's share (everything after the simulator's start-up): 31.8 and 31.9.
 constexpr double kControllerBudgetMib = 36.0;
 
 // True when this binary was built with a sanitizer: its shadow memory makes RSS another figure.

@@ -136,6 +136,32 @@ TEST(DrivingLoop, AShortRunReachesACloseGoal) {
   EXPECT_GT(rig.loop->long_range_frames(), 5u);
 }
 
+// The heads take turns at the long-range frame: at 2 Hz on 20 pairs a second every due frame
+// used to be head 0's, so the right head's view never reached the map.
+TEST(DrivingLoop, LongRangeFramesTakeTheHeadsInTurn) {
+  LAGR_SKIP_UNDER_EMULATION();
+  Rig rig;
+  Error err;
+  ASSERT_EQ(rig.init(course_file(), true, 0, &err), Status::kOk) << err.message;
+  CycleReport r;
+  int by_head[2] = {0, 0}, last = -1, repeats = 0;
+  for (int k = 0; k < 120; ++k) {
+    ASSERT_EQ(rig.loop->step(&r, &err), Status::kOk) << err.message;
+    if (!r.long_range_ran) continue;
+    ASSERT_GE(r.long_range.head, 0);
+    ASSERT_LT(r.long_range.head, 2);
+    ++by_head[r.long_range.head];
+    repeats += r.long_range.head == last;
+    last = r.long_range.head;
+  }
+  printf("long-range frames: head 0 %d, head 1 %d, %d repeats\n", by_head[0], by_head[1], repeats);
+  EXPECT_GE(by_head[0], 2);
+  EXPECT_GE(by_head[1], 2);
+  EXPECT_EQ(repeats, 0);
+  // The stage's one supervisor holds the last frame's camera.
+  EXPECT_EQ(rig.loop->long_range().supervisor_head(), last);
+}
+
 // The GPS says the robot jumped 4 m west at t = 3 s (under the offset's 2.5 m a cycle only once the
 // filter takes it at once). Returns the cycles that reported a carry; *jump_m the local pose's
 // move in the carry's cycle, *carry_m what the loop said.

@@ -109,6 +109,52 @@ TEST(LongRangeVision, LearnsNearAndClassifiesFar) {
   EXPECT_EQ(to_energy_points(f, v.windows(), pts.data(), 3), 3);
 }
 
+// Two heads, one classifier: what the left head's labels teach, the right head (never given a
+// label) classifies with; with a classifier of its own it would know nothing.
+TEST(LongRangeVision, HeadsSharingAClassifierLearnFromEachOther) {
+  Scene s;
+  const StereoCalib right_calib = lagr_calib(1.3, 15, 0, -20);
+  StereoCameraModel right_model;
+  ASSERT_EQ(right_model.init(right_calib, nullptr), Status::kOk);
+  ImageU8 right_rgb;
+  ASSERT_EQ(s.pool.alloc(512, 384, 3, &right_rgb, nullptr), Status::kOk);
+  const uint8_t sky[3] = {150, 180, 230};
+  render_ground(right_model, right_rgb, paint, sky);
+  for (const bool shared : {false, true}) {
+    LongRangeVision left, right;
+    Error err;
+    ASSERT_EQ(left.init(s.calib, test_params(), s.weights, &s.pool, &err), Status::kOk) << err.message;
+    ASSERT_EQ(right.init(right_calib, test_params(), s.weights, &s.pool, &err, &left, shared ? &left : nullptr),
+              Status::kOk)
+        << err.message;
+    ASSERT_EQ(left.set_ground_from_calib(&err), Status::kOk);
+    ASSERT_EQ(right.set_ground_from_calib(&err), Status::kOk);
+    EXPECT_EQ(&right.classifier() == &left.classifier(), shared);
+    std::vector<WindowLabel> labels;
+    near_labels(left, 12.0, &labels);
+    LongRangeFrame f;
+    for (int frame = 0; frame < 5; ++frame) {
+      ASSERT_EQ(left.process(s.rgb, labels.data(), 1000000ull * frame, &f, &err), Status::kOk) << err.message;
+      ASSERT_EQ(right.process(right_rgb, nullptr, 1000000ull * frame + 500000, &f, &err), Status::kOk) << err.message;
+    }
+    EXPECT_EQ(right.classifier().samples() > 0, shared);
+    int correct = 0, total = 0;
+    for (int w = 0; w < f.windows; ++w) {
+      const PyramidWindow& win = right.windows()[w];
+      if (!f.out[w].classified || win.range_m <= 15 || win.range_m > 60 || std::fabs(win.y_m) < 2.0) continue;
+      correct += msg::terrain_traversable(f.out[w].predicted) == (win.y_m > 0);
+      ++total;
+    }
+    ASSERT_GT(total, 50);
+    printf("right head, %s classifier: %d of %d far windows right\n", shared ? "shared" : "own", correct, total);
+    if (shared) {
+      EXPECT_GT(static_cast<double>(correct) / total, 0.9);
+    } else {
+      EXPECT_LT(static_cast<double>(correct) / total, 0.8);
+    }
+  }
+}
+
 TEST(LongRangeVision, ProcessAllocatesNothing) {
   Scene s;
   LongRangeVision v;

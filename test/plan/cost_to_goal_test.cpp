@@ -377,8 +377,10 @@ TEST(CostToGoal, ANearWallCanBeMadeDearInsteadOfUnknown) {
 // cell's centre becomes lethal (the robot's half-width: a gap it cannot pass closes), and within
 // clearance_m costs at least clearance_cost; nothing else changes. Checked against a brute-force
 // search over every pair of cells, on a map of random walls.
-TEST(CostToGoal, CellsNearAWallAreInflatedAndCostAtLeastTheClearanceCost) {
+// With inflate_unseen_only only unknown cells grow lethal; seen ones get the clearance cost.
+void expect_inflation_equals_brute_force(bool unseen_only) {
   CostToGoalParams p;
+  p.inflate_unseen_only = unseen_only;
   p.inflate_m = 0.3f;
   p.clearance_m = 0.6f;
   p.clearance_cost = 96.0f;
@@ -403,7 +405,8 @@ TEST(CostToGoal, CellsNearAWallAreInflatedAndCostAtLeastTheClearanceCost) {
       nearest2 = std::min(nearest2, dx * dx + dy * dy);
     }
     uint8_t want = cost[c];
-    if (cost[c] != map::kCostLethal && nearest2 <= p.inflate_m * p.inflate_m) want = map::kCostLethal;
+    const bool grows = !unseen_only || cost[c] == map::kCostUnknown;
+    if (cost[c] != map::kCostLethal && grows && nearest2 <= p.inflate_m * p.inflate_m) want = map::kCostLethal;
     else if (cost[c] != map::kCostLethal && nearest2 <= p.clearance_m * p.clearance_m && cost[c] < 96) want = 96;
     ASSERT_EQ(s.r.map_cost[c], want) << "cell " << c << " at (" << cx << ", " << cy << ") map cost " << int(cost[c]);
     inflated += want == map::kCostLethal && cost[c] != map::kCostLethal;
@@ -413,6 +416,57 @@ TEST(CostToGoal, CellsNearAWallAreInflatedAndCostAtLeastTheClearanceCost) {
   EXPECT_GT(inflated, 100);
   EXPECT_GT(raised, 100);
   EXPECT_GT(checked, 10000);
+}
+
+TEST(CostToGoal, CellsNearAWallAreInflatedAndCostAtLeastTheClearanceCost) { expect_inflation_equals_brute_force(false); }
+TEST(CostToGoal, WallsGrowIntoUnseenGroundOnlyWhenAsked) { expect_inflation_equals_brute_force(true); }
+
+// A trail of seen ground between speckled walls (lethal cells every 0.5 m, unseen between), and
+// stray lethal cells across it, as the supervisor leaves them. Grown over everything, the strays
+// close the trail and the route goes round; grown into unseen ground only, the trail stays open
+// between them, and the speckled walls' gaps still close.
+TEST(CostToGoal, StrayWallCellsOnSeenGroundDoNotCloseATrailWhenWallsGrowIntoUnseenOnly) {
+  for (const bool unseen_only : {false, true}) {
+    CostToGoalParams p;
+    p.inflate_m = 0.4f;
+    p.clearance_m = 0.7f;
+    p.clearance_cost = 96.0f;
+    p.inflate_unseen_only = unseen_only;
+    DefaultSolver s(p);
+    std::vector<uint8_t> cost(s.ctg.cell_count(), map::kCostUnknown);
+    for (int c = 0; c < s.ctg.cell_count(); ++c) {
+      const float x = s.ctg.cell_dx_m(c), y = s.ctg.cell_dy_m(c);
+      if (x < 1.0f || x > 9.0f) {
+        cost[c] = 8;  // open ground before and after
+      } else if (std::fabs(y) < 0.9f) {
+        cost[c] = 8;  // the trail
+      } else if (std::fabs(y) < 1.6f) {
+        cost[c] = 8;  // its margins, seen
+      } else if (std::fabs(y) < 2.0f && std::fmod(x, 0.5f) < 0.25f) {
+        cost[c] = map::kCostLethal;  // speckled scrub faces, unseen between
+      } else if (std::fabs(y) >= 2.0f && std::fabs(y) < 6.0f) {
+        cost[c] = map::kCostLethal;  // the scrub behind
+      }
+    }
+    // Stray cells across the trail every 0.6 m (a shadow's edge read as a foot): grown by 0.4 m
+    // they leave no way past.
+    for (const double y : {-1.2, -0.6, 0.0, 0.6, 1.2}) cost[s.ctg.cell_of_point(s.r, 5.0, y)] = map::kCostLethal;
+    ASSERT_EQ(s.solve(cost, 12.0, 0), Status::kOk);
+    const float robot = s.ctg.cost_at(s.r, 0.0, 0.0);
+    ASSERT_LT(robot, kUnreachable);
+    // Down the trail: 12 m at factor 1 + 8/cost_scale, and a few metres of clearance.
+    const float straight = 12.0f * s.ctg.factor(8);
+    if (unseen_only) {
+      EXPECT_LT(robot, straight + 8.0f) << "down the trail past the stray cell";
+      // The speckled faces are walls: no cell between them is cheaper than the clearance.
+      for (float x = 1.5f; x < 8.5f; x += 0.1f) {
+        const int c = s.ctg.cell_of_point(s.r, x, 1.8);
+        EXPECT_TRUE(s.r.map_cost[c] == map::kCostLethal) << "a gap in the face at x = " << x;
+      }
+    } else {
+      EXPECT_GT(robot, straight + 8.0f) << "the trail is closed: round the scrub";
+    }
+  }
 }
 
 // A wall with a gap narrower than the robot: inflated, the gap closes and the cost goes round the
