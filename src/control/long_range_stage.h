@@ -44,8 +44,11 @@ constexpr float kNearLethalCost = 254.0f;
 constexpr float kInflateM = 0.4f;
 constexpr float kClearanceM = 0.7f;
 constexpr float kClearanceCost = 96.0f;
-// ...into unseen ground only: a trail's seen ground stays open beside a stray wall cell
-// (cost_to_goal.h, "inflate_unseen_only").
+// Walls grown into unseen ground only (cost_to_goal.h, "inflate_unseen_only") is not the default
+// yet: measured once (seed 1, 300 s) with both heads but a classifier each, it reached cul-de-sac
+// in 231.7 s / 216.1 m / 1 carry where growing over everything failed (64.2 m left, 4 carries),
+// and wooded-path drove 152.8 m with 7 carries against 159.1 m with 9; not re-run since the
+// heads share one classifier.
 constexpr bool kInflateUnseenOnly = false;
 // Past 60 m a lethal cell costs 254 instead: cells there are 10-70 m deep, their verdicts the
 // classifier's, and a ring of "trees" round the goal 100 m off otherwise left the whole map
