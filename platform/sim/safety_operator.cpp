@@ -93,7 +93,18 @@ bool SafetyOperator::watch(uint64_t t_us, const VehicleState& s, double* x, doub
   }
   const CourseShape& ref = course_->reference_shape();
   const PolylineHit hit = nearest_on_polyline(course_->shape_points(ref), ref.point_count, rec.x_m, rec.y_m);
-  reference_pose(std::fmax(0.0f, hit.arc_m - p_.reset_back_m), x, y, yaw);
+  // Never nearer the goal than the robot was: stuck off the course (in cul-de-sac's clearing) it
+  // lies nearest a stretch of the path far ahead, and the operator carries it back, not on.
+  const float robot_goal_m = std::hypot(course_->goal_x_m - rec.x_m, course_->goal_y_m - rec.y_m);
+  float arc = hit.arc_m;
+  constexpr float kStepM = 0.5f;
+  for (;;) {
+    double px, py, pyaw;
+    reference_pose(arc, &px, &py, &pyaw);
+    if (arc <= 0 || std::hypot(course_->goal_x_m - px, course_->goal_y_m - py) >= robot_goal_m) break;
+    arc = std::fmax(0.0f, arc - kStepM);
+  }
+  reference_pose(std::fmax(0.0f, arc - p_.reset_back_m), x, y, yaw);
   return true;
 }
 

@@ -7,7 +7,10 @@
 //    getting progress_m closer to the goal than ever before, or getting progress_m further along
 //    the course's reference path than ever before (while within 5 m of it).
 // The operator then carries the robot back onto the reference path, reset_back_m behind the point
-// nearest the trouble (further back if that spot is blocked), facing along the path, at rest.
+// nearest the trouble (further back if that spot is blocked), facing along the path, at rest;
+// never to a point nearer the goal than the robot was (a robot stuck off the course may lie
+// nearest a stretch of the path far ahead: before 2026-12-22 one stuck in cul-de-sac's clearing
+// was carried 100 m on along the road, to 20 m from the goal).
 // Time and distance count everything driven, before and after interventions; the carry itself
 // adds no distance. The goal is reached within goal_radius_m of it.
 #pragma once

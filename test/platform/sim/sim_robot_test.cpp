@@ -298,6 +298,45 @@ TEST(SafetyOperator, NoProgressFor20sIsAnIntervention) {
   EXPECT_EQ(rig.robot.stats().stuck, 2);
 }
 
+// A reference path that loops south round a clearing with no outlet: a robot stuck in the
+// clearing lies nearest the end of the path's last leg, 8 m from the goal, but is carried back to
+// where the path is as far from the goal as it was.
+TEST(SafetyOperator, ACarryNeverTakesTheRobotNearerTheGoal) {
+  const char kLoop[] =
+      "lagr-course 1\n"
+      "name loop\n"
+      "seed 5\n"
+      "bounds -10 -50 110 30\n"
+      "relief 0 30\n"
+      "sun 180 50\n"
+      "start 0 0 0\n"
+      "goal 100 0\n"
+      "reference : 0,0 20,-40 80,-40 100,0\n";
+  static std::unique_ptr<SimWorld> w = make_world(kLoop);
+  Course course = w->course();
+  SafetyOperator op;
+  OperatorParams p;
+  VehicleState s;
+  op.init(&course, p, s, 0);
+  // Stuck at (70, 10), in the clearing: 31.6 m from the goal, 19 m from the last leg.
+  s.x_m = 70;
+  s.y_m = 10;
+  double x = 0, y = 0, yaw = 0;
+  bool carried = false;
+  for (uint64_t t = 0; t <= 21000000 && !carried; t += 100000) {
+    op.account(t, 0.0, s);
+    carried = op.watch(t, s, &x, &y, &yaw);
+  }
+  ASSERT_TRUE(carried);
+  const double robot_goal = std::hypot(100 - 70, 0 - 10), carried_goal = std::hypot(100 - x, 0 - y);
+  printf("stuck %.1f m from the goal, carried to (%.1f, %.1f), %.1f m from it\n", robot_goal, x, y, carried_goal);
+  EXPECT_GE(carried_goal, robot_goal);  // before: 4 m behind (98, -4), 8 m from the goal
+  // ...and no further back than reset_back_m behind the first such point: on the last leg.
+  EXPECT_LE(carried_goal, robot_goal + p.reset_back_m + 0.5);
+  EXPECT_NEAR(y, -40.0 + 2.0 * (x - 80.0), 0.1);
+  EXPECT_GE(x, 80.0);
+}
+
 TEST(SimRobot, FollowingTheReferencePathReachesTheGoalWithoutIntervention) {
   LAGR_SKIP_UNDER_EMULATION();
   for (const char* name : {"wooded-path", "cul-de-sac"}) {
