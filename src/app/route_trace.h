@@ -14,9 +14,10 @@ namespace lagr::app {
 void print_route_trace(const control::DrivingLoop& loop, const control::CycleReport& rep);
 
 // `lagr run --trace 3`: the map about the robot after each long-range frame, 12.5 m square at
-// 0.5 m, north up, the robot '@', three blocks side by side: the map's costs, the planner's view
-// of them (walls grown, the clearance band, lethal cells counted as dear ground near the robot and
-// far out), and, when truth is given, what is really there:
+// 0.5 m, north up, the robot '@', three blocks side by side: the map's costs now, the planner's
+// view (the published field, solved on the map one long-range frame earlier, as the short range
+// steers by it: walls grown, the clearance band, lethal cells counted as dear ground near the robot
+// and far out), and, when truth is given, what is really there:
 //   map t=T y=Y  MAP  PLANNER  TRUTH
 // A map cell is '.' unknown, '#' lethal, 0-9 its cost in 26s (1..254). truth(ctx, x, y) answers for
 // a point of the loop's local frame (the simulator shifts it by its own pose error).

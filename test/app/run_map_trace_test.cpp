@@ -43,11 +43,11 @@ std::vector<MapBlock> map_blocks(const std::string& out) {
 TEST(RunMapTrace, ShowsTheMapThePlannersViewAndTheTruthAboutTheRobot) {
   if (!testing::file_exists(testing::built_lagr_path())) GTEST_SKIP() << testing::built_lagr_path() << " is not built";
   const std::string dir = testing::scratch_dir("run_map_trace");
-  const int rc = testing::exec_built_lagr({"run", "--max-time-s", "2", "--trace", "3", "--snapshots", "0", "--out", dir},
+  const int rc = testing::exec_built_lagr({"run", "--max-time-s", "3", "--trace", "3", "--snapshots", "0", "--out", dir},
                                           dir + "/out.txt");
-  ASSERT_EQ(rc, 1) << testing::read_file(dir + "/out.txt");  // 1: the goal is not reached in 2 s
+  ASSERT_EQ(rc, 1) << testing::read_file(dir + "/out.txt");  // 1: the goal is not reached in 3 s
   const std::vector<MapBlock> blocks = map_blocks(testing::read_file(dir + "/out.txt"));
-  // 2 s at the default 2 Hz: a block after each long-range frame.
+  // 3 s at the default 2 Hz: a block after each long-range frame (the first at 1 s).
   ASSERT_GE(blocks.size(), 3u);
   for (const MapBlock& b : blocks) {
     ASSERT_EQ(b.map.size(), static_cast<size_t>(kSide));
@@ -58,7 +58,7 @@ TEST(RunMapTrace, ShowsTheMapThePlannersViewAndTheTruthAboutTheRobot) {
   }
   // wooded-path starts on its trail (dirt) in a patch of short grass, scrub walls ahead.
   const MapBlock& last = blocks.back();
-  int dirt = 0, grass = 0, scrub = 0, known = 0, grown = 0;
+  int dirt = 0, grass = 0, scrub = 0, known = 0, grown = 0, walls = 0, kept = 0;
   for (int j = 0; j < kSide; ++j) {
     for (int i = 0; i < kSide; ++i) {
       const char t = last.truth[j][i], m = last.map[j][i], p = last.planner[j][i];
@@ -66,11 +66,12 @@ TEST(RunMapTrace, ShowsTheMapThePlannersViewAndTheTruthAboutTheRobot) {
       grass += t == 'g';
       scrub += t == 's';
       known += m != '.' && m != '@' && m != ' ';
-      // The planner's view only adds to the map: walls grow, the clearance band costs more.
+      // The planner's view grows the walls. It is the published field, solved on the map of the
+      // frame before (the latency the short range steers with), so a wall seen this frame may be
+      // missing from it: most walls are there.
       if (m != '@' && m != ' ') {
-        if (m == '#') {
-          EXPECT_TRUE(p == '#' || p == '9') << "a wall the planner lost at row " << j << " col " << i;
-        }
+        walls += m == '#';
+        kept += m == '#' && (p == '#' || p == '9');
         grown += p == '#' && m != '#';
       }
     }
@@ -78,8 +79,10 @@ TEST(RunMapTrace, ShowsTheMapThePlannersViewAndTheTruthAboutTheRobot) {
   EXPECT_GT(dirt, 5);
   EXPECT_GT(grass, 20);
   EXPECT_GT(scrub, 5);
-  EXPECT_GT(known, 20) << "two seconds of stereo leave the map empty about the robot";
+  EXPECT_GT(known, 20) << "three seconds of stereo leave the map empty about the robot";
   EXPECT_GT(grown, 0) << "no wall grew in the planner's view";
+  ASSERT_GT(walls, 5);
+  EXPECT_GE(kept, walls * 3 / 4) << "the planner's view lost the map's walls";
 }
 
 }  // namespace
