@@ -41,6 +41,7 @@ std::vector<MapBlock> map_blocks(const std::string& out) {
 }
 
 TEST(RunMapTrace, ShowsTheMapThePlannersViewAndTheTruthAboutTheRobot) {
+  LAGR_SKIP_UNDER_EMULATION();  // fork + exec of the built binary, as the other run tests
   if (!testing::file_exists(testing::built_lagr_path())) GTEST_SKIP() << testing::built_lagr_path() << " is not built";
   const std::string dir = testing::scratch_dir("run_map_trace");
   const int rc = testing::exec_built_lagr({"run", "--max-time-s", "3", "--trace", "3", "--snapshots", "0", "--out", dir},
