@@ -51,12 +51,11 @@ void print_map_trace(const control::DrivingLoop& loop, const control::CycleRepor
     char row[3][2 * kHalf + 2];
     for (int i = -kHalf; i <= kHalf; ++i) {
       const double x = x0 + i * kCellM, y = y0 + j * kCellM;
-      const int c = ctg.cell_of_point(*f, x, y);
-      char* at[3] = {&row[0][i + kHalf], &row[1][i + kHalf], &row[2][i + kHalf]};
-      *at[0] = c < 0 ? ' ' : cost_char(m.cost(c, rep.t_us));
-      *at[1] = c < 0 ? ' ' : cost_char(f->map_cost[c]);
-      *at[2] = truth ? truth(ctx, x, y) : ' ';
-      if (i == 0 && j == 0) *at[0] = *at[1] = *at[2] = '@';
+      const int c = ctg.cell_of_point(*f, x, y), k = i + kHalf;
+      const bool robot = i == 0 && j == 0;
+      row[0][k] = robot ? '@' : (c < 0 ? ' ' : cost_char(m.cost(c, rep.t_us)));
+      row[1][k] = robot ? '@' : (c < 0 ? ' ' : cost_char(f->map_cost[c]));
+      row[2][k] = robot ? '@' : (truth ? truth(ctx, x, y) : ' ');
     }
     for (char* r : row) r[2 * kHalf + 1] = '\0';
     printf("map t=%.1f y=%+.1f  %s  %s  %s\n", rep.t_us * 1e-6, y0 + j * kCellM, row[0], row[1], row[2]);

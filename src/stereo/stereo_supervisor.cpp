@@ -110,11 +110,7 @@ Status StereoSupervisor::init(const StereoCalib& calib, const SupervisorParams& 
 
 Status StereoSupervisor::set_camera(const StereoCalib& calib, Error* err) {
   if (!ready_) return fail(err, Status::kInvalidArgument, "stereo supervisor: not initialised");
-  if (calib.width_px != model_.calib().width_px || calib.height_px != model_.calib().height_px) {
-    return fail(err, Status::kInvalidArgument, "stereo supervisor: a %dx%d camera for one of %dx%d", calib.width_px,
-                calib.height_px, model_.calib().width_px, model_.calib().height_px);
-  }
-  StereoCameraModel model;
+  StereoCameraModel model;  // the grid refuses another image size
   Status s = model.init(calib, err);
   if (s != Status::kOk) return s;
   if ((s = grid_.set_camera(model, err)) != Status::kOk) return s;
