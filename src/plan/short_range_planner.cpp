@@ -1,5 +1,6 @@
 #include "plan/short_range_planner.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "map/cost_model.h"
@@ -18,12 +19,62 @@ Status ShortRangePlanner::init(const TrajectorySet* set, const ShortRangePlanner
     return fail(err, Status::kInvalidArgument,
                 "short-range planner: need 0 <= soft_height_m (%g) < lethal_height_m (%g)", p.soft_height_m,
                 p.lethal_height_m);
+  if (!(p.stall_mark_s > 0) || !(p.stall_box_m > 0) || !(p.stall_mark_ahead_m >= 0) || !(p.stall_mark_radius_m > 0) || !(p.stall_mark_cost_m >= 0) ||
+      !(p.stall_mark_memory_s > 0) || p.stall_mark_max_count < 1)
+    return fail(err, Status::kInvalidArgument,
+                "short-range planner: stall marks need positive time, box, radius, memory and count, cost >= 0");
   if (!(p.commit_m >= 0) || !(p.back_off_m >= 0) || !(p.late_collision_cost_m >= 0) || !(p.lookahead_m >= 0) || !(p.switch_cost_per_mps >= 0) || !(p.reverse_cost_m >= 0) || !(p.stop_cost_m >= 0) || !(p.stop_growth_m_per_s >= 0) || !(p.progress_mps >= 0))
     return fail(err, Status::kInvalidArgument, "short-range planner: negative look-ahead or cost");
   set_ = set;
   p_ = p;
-  last_ = -1;
+  reset();
+  forget_stall_marks();
   return Status::kOk;
+}
+
+void ShortRangePlanner::forget_stall_marks() {
+  for (StallMark& m : marks_) m = StallMark();
+}
+
+int ShortRangePlanner::stall_mark_count() const {
+  int n = 0;
+  for (const StallMark& m : marks_) n += m.t_us != 0;
+  return n;
+}
+
+float ShortRangePlanner::stall_charge(double x, double y, uint64_t now_us) const {
+  if (p_.stall_mark_cost_m <= 0) return 0;
+  const uint64_t memory_us = static_cast<uint64_t>(p_.stall_mark_memory_s * 1e6);
+  float charge = 0;
+  for (const StallMark& m : marks_) {
+    if (m.t_us == 0 || now_us > m.t_us + memory_us) continue;
+    const double d = std::hypot(x - m.x_m, y - m.y_m);
+    if (d < p_.stall_mark_radius_m)
+      charge += p_.stall_mark_cost_m * m.count * static_cast<float>(1.0 - d / p_.stall_mark_radius_m);
+  }
+  return charge;
+}
+
+// Counts again at a live mark within half the radius; else takes a free slot, else an expired
+// one, else the oldest mark's.
+void ShortRangePlanner::mark_stall(double x, double y, uint64_t now_us) {
+  const uint64_t memory_us = static_cast<uint64_t>(p_.stall_mark_memory_s * 1e6);
+  const auto live = [&](const StallMark& m) { return m.t_us != 0 && now_us <= m.t_us + memory_us; };
+  for (StallMark& m : marks_) {
+    if (live(m) && std::hypot(x - m.x_m, y - m.y_m) < 0.5 * p_.stall_mark_radius_m) {
+      m.count = std::min(m.count + 1, p_.stall_mark_max_count);
+      m.t_us = now_us;
+      return;
+    }
+  }
+  const auto rank = [&](const StallMark& m) -> uint64_t { return m.t_us == 0 ? 0 : !live(m) ? 1 : 2 + m.t_us; };
+  StallMark* slot = &marks_[0];
+  for (StallMark& m : marks_)
+    if (rank(m) < rank(*slot)) slot = &m;
+  slot->x_m = x;
+  slot->y_m = y;
+  slot->t_us = now_us == 0 ? 1 : now_us;
+  slot->count = 1;
 }
 
 float ShortRangePlanner::goal_cost(const GoalField& goal, double x, double y) const {
@@ -82,6 +133,7 @@ TrajectoryScore ShortRangePlanner::score_one(const Trajectory& t, double x, doub
   }
   const double ex = x + c * end_x - s * end_y;
   const double ey = y + s * end_x + c * end_y;
+  sc.stall_mark = stall_charge(ex, ey, now_us);
   const double eyaw = yaw + end_yaw;
   const double lx = ex + p_.lookahead_m * std::cos(eyaw), ly = ey + p_.lookahead_m * std::sin(eyaw);
   float g = goal_cost(goal, lx, ly);
@@ -90,7 +142,7 @@ TrajectoryScore ShortRangePlanner::score_one(const Trajectory& t, double x, doub
     g = ge >= kUnreachable ? kBlockedCost * 0.5f : ge + p_.lookahead_m;
   }
   sc.goal_m = g;
-  sc.total = g + sc.obstacle + sc.near_miss + sc.map;
+  sc.total = g + sc.obstacle + sc.near_miss + sc.map + sc.stall_mark;
   if (t.speed_mps < 0) sc.total += p_.reverse_cost_m;
   if (t.left_mps == 0 && t.right_mps == 0) sc.total += p_.stop_cost_m;
   if (t.speed_mps >= 0 && t.speed_mps < p_.progress_mps && stalled_since_us_ != 0 && now_us > stalled_since_us_)
@@ -141,6 +193,19 @@ PlanResult ShortRangePlanner::plan(const msg::Pose2D& pose, const ObstacleGrid& 
     stalled_since_us_ = 0;
   } else if (stalled_since_us_ == 0) {
     stalled_since_us_ = now_us == 0 ? 1 : now_us;
+  }
+  // Going nowhere: within stall_box_m of where it was stall_mark_s ago (however it got there:
+  // standing, pivoting, or in and out of a pocket), so the place in front of it is marked.
+  if (anchor_us_ == 0 || std::hypot(pose.x_m - anchor_x_, pose.y_m - anchor_y_) > p_.stall_box_m) {
+    anchor_x_ = pose.x_m;
+    anchor_y_ = pose.y_m;
+    anchor_us_ = now_us == 0 ? 1 : now_us;
+    marked_us_ = 0;
+  }
+  const uint64_t mark_us = static_cast<uint64_t>(p_.stall_mark_s * 1e6);
+  if (p_.stall_mark_cost_m > 0 && now_us >= std::max(anchor_us_, marked_us_) + mark_us) {
+    mark_stall(pose.x_m + p_.stall_mark_ahead_m * c, pose.y_m + p_.stall_mark_ahead_m * s, now_us);
+    marked_us_ = now_us;
   }
   return out;
 }

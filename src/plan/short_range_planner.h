@@ -23,6 +23,18 @@
 //               restart the clock, only real progress does.
 //   hysteresis  switch_cost_per_mps x how far the wheel speeds move from the last choice, so equal
 //               options do not make it dither
+//   stall marks the places it stalled at: gone nowhere for stall_mark_s (never further than
+//               stall_box_m from where it was then, however it moved: standing, pivoting, in and out
+//               of a pocket), it marks the place stall_mark_ahead_m in front of it (what stops
+//               it), and again every stall_mark_s it stays (each
+//               time counts, up to stall_mark_max_count); a maneuver that ends within stall_mark_radius_m of a mark
+//               costs stall_mark_cost_m x its count, falling linearly to nothing at the radius.
+//               Why: the straight line (or a field) can lead into a pocket the short range cannot
+//               see past, such as wooded-path's tall grass, where the trail bends away from the
+//               goal: backing out alone leads back in, and the operator carried the robot from
+//               the same spot 8 times in 300 s. The marks fill the pocket until a way round is
+//               cheaper. They are in the local frame, kept stall_mark_memory_s, through stops and
+//               carries (the robot carried back before the trouble meets the same trouble).
 // The cells under the body at the start count for nothing: no maneuver avoids them.
 // Everything in metres of cost-to-goal. Poses and the goal are in the local (odometry) frame.
 // No heap; not thread-safe (one planner per loop).
@@ -54,7 +66,22 @@ struct ShortRangePlannerParams {
   float commit_m = 0.8f;                  // a collision within this much travel is one
   float back_off_m = 0.3f;
   float late_collision_cost_m = 1.0f;
+  float stall_mark_s = 2.0f;
+  float stall_box_m = 1.0f;
+  float stall_mark_ahead_m = 0.6f;
+  float stall_mark_radius_m = 2.0f;
+  float stall_mark_cost_m = 4.0f;         // 0: no stall marks
+  float stall_mark_memory_s = 120.0f;
+  int stall_mark_max_count = 4;
 };
+
+// A place the robot stalled at (local frame).
+struct StallMark {
+  double x_m = 0, y_m = 0;
+  uint64_t t_us = 0;  // last marked (0: free slot)
+  int count = 0;
+};
+constexpr int kMaxStallMarks = 16;
 
 // What the long-range planner publishes for the short range (null pointers: long range off).
 struct GoalField {
@@ -69,6 +96,7 @@ struct TrajectoryScore {
   float obstacle = 0;
   float near_miss = 0;
   float map = 0;
+  float stall_mark = 0;         // the stall marks' charge at the end pose
   bool collides = false;        // within commit_m
   bool late_collision = false;  // further on
   float collision_along_m = 0;
@@ -94,11 +122,17 @@ class ShortRangePlanner {
   PlanResult plan(const msg::Pose2D& pose, const ObstacleGrid& grid, const GoalField& goal, uint64_t now_us,
                   TrajectoryScore* scores = nullptr);
 
-  // Forgets the last choice (after a stop or a carry).
+  // Forgets the last choice (after a stop or a carry); the stall marks stay.
   void reset() {
     last_ = -1;
     stalled_since_us_ = 0;
+    anchor_us_ = 0;
+    marked_us_ = 0;
   }
+  // Forgets the stall marks too (a new mission).
+  void forget_stall_marks();
+  const StallMark& stall_mark(int i) const { return marks_[i]; }
+  int stall_mark_count() const;
   int last() const { return last_; }
   const ShortRangePlannerParams& params() const { return p_; }
 
@@ -106,11 +140,17 @@ class ShortRangePlanner {
   TrajectoryScore score_one(const Trajectory& t, double x, double y, double c, double s, double yaw,
                             const ObstacleGrid& grid, const GoalField& goal, uint64_t now_us) const;
   float goal_cost(const GoalField& goal, double x, double y) const;
+  float stall_charge(double x, double y, uint64_t now_us) const;
+  void mark_stall(double x, double y, uint64_t now_us);
 
   const TrajectorySet* set_ = nullptr;
   ShortRangePlannerParams p_;
   int last_ = -1;
   uint64_t stalled_since_us_ = 0;  // when it stopped making progress (0: making it)
+  double anchor_x_ = 0, anchor_y_ = 0;  // where it was when it last went somewhere...
+  uint64_t anchor_us_ = 0;              // ...and when (0: not yet)
+  uint64_t marked_us_ = 0;              // when it last left a mark there (0: not yet)
+  StallMark marks_[kMaxStallMarks];
 };
 
 }  // namespace lagr::plan

@@ -182,9 +182,12 @@ TEST(DrivingLoopThreaded, ASlowLongRangeNeverDelaysTheShortRange) {
   EXPECT_GE(rig.slow.calls.load(), handed - 1);
   EXPECT_GT(skipped, 0);
   EXPECT_EQ(st.skipped_busy, static_cast<uint64_t>(skipped));
-  // A frame holds the worker kHoldUs of platform time: the frames due at each 100 ms of it, up to
-  // and including the cycle at kHoldUs, are skipped (the last frame may be cut short by the end).
-  EXPECT_GE(st.skipped_busy, (st.frames_run - 1) * (kHoldUs / kLongRangePeriodUs));
+  // A frame holds the worker kHoldUs of platform time: the frames due in it are skipped (the last
+  // frame may be cut short by the end). The heads take turns at the long-range frame and a due
+  // time on the other head's cycle waits up to half a period for its own, so of the three due
+  // times in a hold two or three fall on a cycle that skips, as the worker's wall-clock wake-up
+  // sets the phase (one frame of 2 in a run under load: 11 against 12).
+  EXPECT_GE(st.skipped_busy, (st.frames_run - 1) * (kHoldUs / kLongRangePeriodUs - 1));
   EXPECT_GE(taken, 1);
   EXPECT_GE(st.fields, 1u);
   EXPECT_GT(steered_after_taken, 0);  // the results were used

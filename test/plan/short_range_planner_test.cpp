@@ -57,6 +57,7 @@ class PlannerTest : public ::testing::Test {
       ready = true;
     }
     s_->planner.reset();
+    s_->planner.forget_stall_marks();
   }
   PlanResult plan(double gx, double gy, double yaw = 0) {
     msg::Pose2D pose;
@@ -168,6 +169,101 @@ TEST_F(PlannerTest, StalledInAPocketItBacksOutWithinSeconds) {
   }
   ASSERT_GE(reversed_at, 0) << "never backed out in 10 s";
   EXPECT_LT(reversed_at, 40) << "took " << reversed_at * 0.1 << " s";
+}
+
+// Closed loop: a cup open toward the robot, its bottom across the straight line to the goal. The
+// robot drives in, and backing out alone brings it back: without stall marks it is still in the
+// cup after 90 s. With them (the defaults) the place it stalls at grows dear until the way round
+// the cup's side is cheaper, and it gets past the cup's bottom without touching a wall.
+struct CupRun {
+  bool passed = false;  // got beyond the cup's bottom
+  double t_s = 0;       // when
+  int marks = 0;
+  bool hit_wall = false;
+};
+
+CupRun drive_out_of_the_cup(Scene* s, ShortRangePlanner* planner) {
+  const auto cup = [](double x, double y) {
+    const double ay = std::fabs(y);
+    return (x > 2.6 && x < 2.9 && ay < 1.45) || (x > 0.4 && x < 2.9 && ay > 1.15 && ay < 1.45);
+  };
+  msg::Pose2D pose;
+  GoalField goal;
+  goal.goal_x_m = 30;
+  CupRun run;
+  for (int k = 0; k < 900; ++k) {
+    const uint64_t now = 1000 + 100000ull * k;
+    if (k % 100 == 0) see(&s->grid, now, cup);  // within the grid's memory
+    const PlanResult r = planner->plan(pose, s->grid, goal, now);
+    const Trajectory& t = s->set.trajectory(r.index);
+    // 0.1 s of the chosen wheel speeds (differential drive, 0.6 m track).
+    const double v = 0.5 * (t.left_mps + t.right_mps), w = (t.right_mps - t.left_mps) / 0.6;
+    pose.yaw_rad += 0.5 * w * 0.1;
+    pose.x_m += v * 0.1 * std::cos(pose.yaw_rad);
+    pose.y_m += v * 0.1 * std::sin(pose.yaw_rad);
+    pose.yaw_rad += 0.5 * w * 0.1;
+    if (cup(pose.x_m, pose.y_m)) run.hit_wall = true;
+    if (pose.x_m > 3.5) {
+      run.passed = true;
+      run.t_s = k * 0.1;
+      break;
+    }
+  }
+  run.marks = planner->stall_mark_count();
+  return run;
+}
+
+TEST_F(PlannerTest, StallMarksTakeItOutOfACupThatBackingOutAloneDoesNot) {
+  const CupRun with = drive_out_of_the_cup(s_, &s_->planner);
+  EXPECT_TRUE(with.passed) << "still in the cup after 90 s, " << with.marks << " marks";
+  EXPECT_FALSE(with.hit_wall);
+  EXPECT_GE(with.marks, 1);
+  ShortRangePlannerParams p;
+  p.stall_mark_cost_m = 0;
+  ShortRangePlanner without;
+  Error err;
+  ASSERT_EQ(without.init(&s_->set, p, &err), Status::kOk) << err.message;
+  const CupRun alone = drive_out_of_the_cup(s_, &without);
+  EXPECT_FALSE(alone.passed) << "got out in " << alone.t_s << " s without marks: the cup tests nothing";
+  EXPECT_EQ(alone.marks, 0);
+  printf("cup: out in %.1f s with %d stall marks; without marks still in after 90 s\n", with.t_s, with.marks);
+}
+
+TEST_F(PlannerTest, StallMarksCountAgainAtTheSamePlaceAndExpire) {
+  ShortRangePlannerParams p;
+  ShortRangePlanner pl;
+  Error err;
+  ASSERT_EQ(pl.init(&s_->set, p, &err), Status::kOk) << err.message;
+  // Boxed in on every side: every maneuver collides, so it stalls where it stands.
+  see(&s_->grid, 1000, [](double x, double y) { return std::hypot(x, y) > 0.9 && std::hypot(x, y) < 1.3; });
+  msg::Pose2D pose;
+  GoalField goal;
+  goal.goal_x_m = 30;
+  const int per_mark = static_cast<int>(std::lround(p.stall_mark_s * 10));  // planning cycles of 0.1 s
+  int k = 0;
+  for (; k <= 2 * per_mark + per_mark / 2; ++k) pl.plan(pose, s_->grid, goal, 1000 + 100000ull * k);
+  ASSERT_EQ(pl.stall_mark_count(), 1) << "one place, marked twice";
+  int at = -1;
+  for (int i = 0; i < kMaxStallMarks; ++i)
+    if (pl.stall_mark(i).t_us != 0) at = i;
+  EXPECT_EQ(pl.stall_mark(at).count, 2);
+  EXPECT_NEAR(pl.stall_mark(at).x_m, p.stall_mark_ahead_m, 1e-9) << "the mark is in front of it";
+  for (; k <= 10 * per_mark; ++k) pl.plan(pose, s_->grid, goal, 1000 + 100000ull * k);
+  EXPECT_EQ(pl.stall_mark(at).count, p.stall_mark_max_count) << "the count stops at the cap";
+  EXPECT_EQ(pl.stall_mark_count(), 1);
+  // A stop or a carry (reset) keeps the marks; after the memory they no longer charge.
+  pl.reset();
+  EXPECT_EQ(pl.stall_mark_count(), 1);
+  TrajectoryScore scores[2048];
+  ASSERT_LE(s_->set.count(), 2048);
+  const uint64_t later = pl.stall_mark(at).t_us + static_cast<uint64_t>(p.stall_mark_memory_s * 1e6) + 1;
+  pl.plan(pose, s_->grid, goal, pl.stall_mark(at).t_us, scores);
+  // The stop ends where the robot stands, stall_mark_ahead_m behind the mark.
+  EXPECT_NEAR(scores[s_->set.stop_index()].stall_mark,
+              p.stall_mark_max_count * p.stall_mark_cost_m * (1 - p.stall_mark_ahead_m / p.stall_mark_radius_m), 1e-4);
+  pl.reset();
+  pl.plan(pose, s_->grid, goal, later, scores);
+  EXPECT_EQ(scores[s_->set.stop_index()].stall_mark, 0.0f);
 }
 
 TEST_F(PlannerTest, TheLongRangeFieldOverridesTheStraightLine) {
