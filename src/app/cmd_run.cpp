@@ -19,6 +19,7 @@
 #include "app/args.h"
 #include "app/command.h"
 #include "app/long_range_setup.h"
+#include "app/path_in_map.h"
 #include "app/process_memory.h"
 #include "app/run_far_field_score.h"
 #include "app/run_log.h"
@@ -83,6 +84,25 @@ char truth_char(const void* ctx, double x_m, double y_m) {
   static const char kSurface[] = "gdvfTs";
   const int s = static_cast<int>(t.world->terrain().surface_at(wx, wy));
   return s >= 0 && s < sim::kSurfaceCount ? kSurface[s] : '?';
+}
+
+// The reference path's samples in the planner's view: the published field's cells.
+struct FieldView {
+  const plan::CostToGoal* ctg;
+  const plan::CostToGoalResult* field;
+};
+
+PathSampleView field_view(const void* ctx, double x_m, double y_m) {
+  const FieldView& v = *static_cast<const FieldView*>(ctx);
+  PathSampleView s;
+  const int c = v.ctg->cell_of_point(*v.field, x_m, y_m);
+  if (c < 0) return s;
+  const uint8_t m = v.field->map_cost[c];
+  s.on_map = true;
+  s.lethal = m == map::kCostLethal;
+  s.unknown = m == map::kCostUnknown;
+  s.factor = s.lethal ? 0.0f : v.ctg->factor_in(*v.field, c);
+  return s;
 }
 
 int run_run(int argc, char** argv) {
@@ -166,6 +186,8 @@ int run_run(int argc, char** argv) {
   // the stereo supervisor as the robot drives.
   control::LongRangeVisionClassifier* far = nullptr;
   static RunFarFieldScore far_score;
+  static PathInMap path_in_map;  // how the planner sees the course's reference path
+  path_in_map.init(course.shape_points(course.reference_shape()), course.reference_shape().point_count);
   if (far_field_for_driving(long_range, dev.calib, dev.head_count, &far, &err) != Status::kOk ||
       (far != nullptr && far_score.init(*far, dev.head_count, dev.calib, &err) != Status::kOk)) {
     fprintf(stderr, "run: %s\n", err.message);
@@ -244,6 +266,11 @@ int run_run(int argc, char** argv) {
              rep.plan.straight_line_fallback);
     }
     if (trace && rep.long_range_ran) print_route_trace(loop, rep);
+    if (rep.long_range_ran && loop.goal_field() != nullptr) {
+      const FieldView view{&loop.long_range().cost_to_goal(), loop.goal_field()};
+      path_in_map.add_frame(robot.truth().x_m, robot.truth().y_m, robot.truth().x_m - rep.pose_local.x_m,
+                            robot.truth().y_m - rep.pose_local.y_m, field_view, &view);
+    }
     if (trace >= 3 && rep.long_range_ran) {
       const TruthAt at{&sp.world(), robot.truth().x_m - rep.pose_local.x_m, robot.truth().y_m - rep.pose_local.y_m};
       print_map_trace(loop, rep, truth_char, &at);
@@ -347,6 +374,12 @@ int run_run(int argc, char** argv) {
     fputs("null", f);
     fprintf(stderr, "run: summary.json: %s\n", err.message);
   }
+  fputs(",\n  \"reference_path_in_map\": ", f);
+  if (long_range) {
+    path_in_map.write_json(f);
+  } else {
+    fputs("null", f);
+  }
   fputs("\n}\n", f);
   fclose(f);
   // Where the peak went: the binary's start, the simulated world and cameras, the far field, the
@@ -354,6 +387,7 @@ int run_run(int argc, char** argv) {
   printf("memory: peak_rss_mib=%.1f start=%.1f simulator=%.1f far_field=%.1f loop_and_pictures=%.1f running=%.1f\n",
          mem_end.peak_mib, mem_start.rss_mib, mem_sim.rss_mib - mem_start.rss_mib, mem_far.rss_mib - mem_sim.rss_mib,
          mem_init.rss_mib - mem_far.rss_mib, mem_end.peak_mib - mem_init.rss_mib);
+  if (long_range) path_in_map.print_line(stdout);
   printf("result: course=%s long_range=%s goal=%s time_s=%.1f distance_m=%.1f interventions=%d\n", course.name,
          long_range ? "on" : "off", reached ? "reached" : "failed", time_s, st.distance_m, st.interventions);
   return reached ? 0 : 1;
