@@ -32,7 +32,7 @@
 //               Why: the straight line (or a field) can lead into a pocket the short range cannot
 //               see past, such as wooded-path's tall grass, where the trail bends away from the
 //               goal: backing out alone leads back in, and the operator carried the robot from
-//               the same spot 8 times in 300 s. The marks fill the pocket until a way round is
+//               the same spot 7 times in 300 s. The marks fill the pocket until a way round is
 //               cheaper. They are in the local frame, kept stall_mark_memory_s, through stops and
 //               carries (the robot carried back before the trouble meets the same trouble).
 // The cells under the body at the start count for nothing: no maneuver avoids them.
