@@ -266,13 +266,14 @@ int run_run(int argc, char** argv) {
              rep.plan.straight_line_fallback);
     }
     if (trace && rep.long_range_ran) print_route_trace(loop, rep);
+    // The world under a point of the loop's local frame is this far off (the filter's error).
+    const double shift_x = robot.truth().x_m - rep.pose_local.x_m, shift_y = robot.truth().y_m - rep.pose_local.y_m;
     if (rep.long_range_ran && loop.goal_field() != nullptr) {
       const FieldView view{&loop.long_range().cost_to_goal(), loop.goal_field()};
-      path_in_map.add_frame(robot.truth().x_m, robot.truth().y_m, robot.truth().x_m - rep.pose_local.x_m,
-                            robot.truth().y_m - rep.pose_local.y_m, field_view, &view);
+      path_in_map.add_frame(robot.truth().x_m, robot.truth().y_m, shift_x, shift_y, field_view, &view);
     }
     if (trace >= 3 && rep.long_range_ran) {
-      const TruthAt at{&sp.world(), robot.truth().x_m - rep.pose_local.x_m, robot.truth().y_m - rep.pose_local.y_m};
+      const TruthAt at{&sp.world(), shift_x, shift_y};
       print_map_trace(loop, rep, truth_char, &at);
     }
     if (rep.frame) {

@@ -42,12 +42,15 @@ int ShortRangePlanner::stall_mark_count() const {
   return n;
 }
 
+bool ShortRangePlanner::live(const StallMark& m, uint64_t now_us) const {
+  return m.t_us != 0 && now_us <= m.t_us + static_cast<uint64_t>(p_.stall_mark_memory_s * 1e6);
+}
+
 float ShortRangePlanner::stall_charge(double x, double y, uint64_t now_us) const {
   if (p_.stall_mark_cost_m <= 0) return 0;
-  const uint64_t memory_us = static_cast<uint64_t>(p_.stall_mark_memory_s * 1e6);
   float charge = 0;
   for (const StallMark& m : marks_) {
-    if (m.t_us == 0 || now_us > m.t_us + memory_us) continue;
+    if (!live(m, now_us)) continue;
     const double d = std::hypot(x - m.x_m, y - m.y_m);
     if (d < p_.stall_mark_radius_m)
       charge += p_.stall_mark_cost_m * m.count * static_cast<float>(1.0 - d / p_.stall_mark_radius_m);
@@ -58,16 +61,14 @@ float ShortRangePlanner::stall_charge(double x, double y, uint64_t now_us) const
 // Counts again at a live mark within half the radius; else takes a free slot, else an expired
 // one, else the oldest mark's.
 void ShortRangePlanner::mark_stall(double x, double y, uint64_t now_us) {
-  const uint64_t memory_us = static_cast<uint64_t>(p_.stall_mark_memory_s * 1e6);
-  const auto live = [&](const StallMark& m) { return m.t_us != 0 && now_us <= m.t_us + memory_us; };
   for (StallMark& m : marks_) {
-    if (live(m) && std::hypot(x - m.x_m, y - m.y_m) < 0.5 * p_.stall_mark_radius_m) {
+    if (live(m, now_us) && std::hypot(x - m.x_m, y - m.y_m) < 0.5 * p_.stall_mark_radius_m) {
       m.count = std::min(m.count + 1, p_.stall_mark_max_count);
       m.t_us = now_us;
       return;
     }
   }
-  const auto rank = [&](const StallMark& m) -> uint64_t { return m.t_us == 0 ? 0 : !live(m) ? 1 : 2 + m.t_us; };
+  const auto rank = [&](const StallMark& m) -> uint64_t { return m.t_us == 0 ? 0 : !live(m, now_us) ? 1 : 2 + m.t_us; };
   StallMark* slot = &marks_[0];
   for (StallMark& m : marks_)
     if (rank(m) < rank(*slot)) slot = &m;

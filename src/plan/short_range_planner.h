@@ -25,9 +25,9 @@
 //               options do not make it dither
 //   stall marks the places it stalled at: gone nowhere for stall_mark_s (never further than
 //               stall_box_m from where it was then, however it moved: standing, pivoting, in and out
-//               of a pocket), it marks the place stall_mark_ahead_m in front of it (what stops
-//               it), and again every stall_mark_s it stays (each
-//               time counts, up to stall_mark_max_count); a maneuver that ends within stall_mark_radius_m of a mark
+//               of a pocket), it marks the place stall_mark_ahead_m in front of it (what stops it),
+//               and again every stall_mark_s it stays (each time counts, up to
+//               stall_mark_max_count); a maneuver that ends within stall_mark_radius_m of a mark
 //               costs stall_mark_cost_m x its count, falling linearly to nothing at the radius.
 //               Why: the straight line (or a field) can lead into a pocket the short range cannot
 //               see past, such as wooded-path's tall grass, where the trail bends away from the
@@ -141,6 +141,7 @@ class ShortRangePlanner {
                             const ObstacleGrid& grid, const GoalField& goal, uint64_t now_us) const;
   float goal_cost(const GoalField& goal, double x, double y) const;
   float stall_charge(double x, double y, uint64_t now_us) const;
+  bool live(const StallMark& m, uint64_t now_us) const;  // marked and not yet forgotten
   void mark_stall(double x, double y, uint64_t now_us);
 
   const TrajectorySet* set_ = nullptr;
