@@ -16,6 +16,7 @@ void SafetyOperator::init(const Course* course, const OperatorParams& params, co
   best_goal_m_ = INFINITY;
   best_arc_m_ = -INFINITY;
   in_contact_ = false;
+  at_rest_ = false;
   carried(t_us, start);
 }
 
@@ -38,6 +39,15 @@ void SafetyOperator::note_progress(uint64_t t_us, const VehicleState& s) {
   if (!stats_.reached_goal && goal_m <= p_.goal_radius_m) {
     stats_.reached_goal = true;
     stats_.goal_time_us = t_us - t0_us_;
+  }
+  // Stopped near the goal: the time is when it came to rest.
+  const bool rest = !s.contact && std::fabs(s.speed_mps) < p_.rest_mps && std::fabs(s.yaw_rate_radps) < p_.rest_mps;
+  if (rest && !at_rest_) rest_since_us_ = t_us;
+  at_rest_ = rest;
+  if (!stats_.reached_goal && rest && goal_m <= p_.arrival_radius_m &&
+      (t_us - rest_since_us_) * 1e-6f >= p_.arrival_rest_s) {
+    stats_.reached_goal = true;
+    stats_.goal_time_us = rest_since_us_ - t0_us_;
   }
 }
 

@@ -12,7 +12,11 @@
 // nearest a stretch of the path far ahead: before 2026-12-22 one stuck in cul-de-sac's clearing
 // was carried 100 m on along the road, to 20 m from the goal).
 // Time and distance count everything driven, before and after interventions; the carry itself
-// adds no distance. The goal is reached within goal_radius_m of it.
+// adds no distance. The goal is reached within goal_radius_m of it, or when the robot comes to
+// rest within arrival_radius_m of it for arrival_rest_s: a robot that navigates by GPS stops where
+// its fix says the goal is, and the fix's bias walks 1.5 m per axis (95 % of fixes within 3.7 m),
+// so a judge who asked for 2 m would fail robots that did all GPS allows (three random courses
+// stopped 2.0-3.3 m from the goal and were scored failed before 2026-12-22).
 #pragma once
 
 #include <cstdint>
@@ -29,6 +33,9 @@ struct OperatorParams {
   float contact_hold_s = 1.0f;
   float reset_back_m = 4.0f;
   float goal_radius_m = 2.0f;
+  float arrival_radius_m = 4.0f;
+  float arrival_rest_s = 1.5f;
+  float rest_mps = 0.02f;  // body speed under which the robot is at rest
   float reference_corridor_m = 5.0f;
 };
 
@@ -77,7 +84,9 @@ class SafetyOperator {
   uint64_t t0_us_ = 0;
   uint64_t last_progress_us_ = 0;
   uint64_t contact_since_us_ = 0;
+  uint64_t rest_since_us_ = 0;
   bool in_contact_ = false;
+  bool at_rest_ = false;
   float best_goal_m_ = 0;
   float best_arc_m_ = 0;
   float reference_length_m_ = 0;
