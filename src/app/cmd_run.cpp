@@ -27,6 +27,7 @@
 #include "app/route_trace.h"
 #include "app/run_pictures.h"
 #include "app/sim_vehicle_io.h"
+#include "app/truth_far_field.h"
 #include "control/driving_loop.h"
 #include "control/supervisor_gate.h"
 #include "core/cpu_clock.h"
@@ -108,7 +109,7 @@ PathSampleView field_view(const void* ctx, double x_m, double y_m) {
 int run_run(int argc, char** argv) {
   static const char* const kOptions[] = {"course", "long-range", "long-range-hz", "seed", "out", "max-time-s",
                                          "realtime", "snapshots", "trace", "log", "log-jpeg-quality", "log-sync",
-                                         "platform", "config", nullptr};
+                                         "platform", "config", "far-field", nullptr};
   Args args;
   if (!args.parse(argc, argv, kOptions, nullptr)) return 2;
   const char* platform = args.get("platform", "sim");
@@ -119,7 +120,8 @@ int run_run(int argc, char** argv) {
   }
   if (args.positional_count() != 0) {
     fprintf(stderr, "usage: lagr run [--course NAME] [--long-range on|off] [--long-range-hz HZ] [--seed N] [--out DIR]\n"
-                    "                [--max-time-s S] [--realtime on|off] [--snapshots K] [--trace 1|2|3]\n");
+                    "                [--max-time-s S] [--realtime on|off] [--snapshots K] [--trace 1|2|3]\n"
+                    "                [--far-field learned|truth|truth-dense]\n");
     return 2;
   }
   int seed = 1, snapshots = 10, trace = 0;
@@ -128,6 +130,13 @@ int run_run(int argc, char** argv) {
   if (!args.get_int("seed", 1, &seed) || !args.get_double("long-range-hz", 2.0, &lr_hz) ||
       !args.get_double("max-time-s", 300.0, &max_time_s) || !args.get_int("snapshots", 10, &snapshots) || !args.get_int("trace", 0, &trace) ||
       !args.get_on_off("long-range", true, &long_range) || !args.get_on_off("realtime", false, &realtime)) {
+    return 2;
+  }
+  // The far field the map gets: the learned one, or the world's truth (a diagnostic: truth_far_field.h).
+  const char* far_field_name = args.get("far-field", "learned");
+  const bool truth_far = strcmp(far_field_name, "truth") == 0, truth_dense = strcmp(far_field_name, "truth-dense") == 0;
+  if (!truth_far && !truth_dense && strcmp(far_field_name, "learned") != 0) {
+    fprintf(stderr, "run: --far-field takes learned, truth or truth-dense, not '%s'\n", far_field_name);
     return 2;
   }
   if (!(lr_hz > 0 && lr_hz <= 50) || !(max_time_s >= 1 && max_time_s <= 36000) || snapshots < 0) {
@@ -209,8 +218,16 @@ int run_run(int argc, char** argv) {
       return 1;
     }
   }
+  static TruthFarField truth_field;
+  control::FarFieldClassifier* map_far = far;
+  if (far != nullptr && (truth_far || truth_dense)) {
+    truth_field.init(far, &sp.world(), &robot.truth(),
+                     truth_dense ? TruthFarFieldMode::kDense : TruthFarFieldMode::kAtClassifierPoints);
+    map_far = &truth_field;
+    printf("run: the far field's map points carry the world's truth (--far-field %s): a diagnostic\n", far_field_name);
+  }
   static control::DrivingLoop loop;
-  if (loop.init(lp, dev, geometry, goal_lat, goal_lon, far, &err) != Status::kOk) {
+  if (loop.init(lp, dev, geometry, goal_lat, goal_lon, map_far, &err) != Status::kOk) {
     fprintf(stderr, "run: %s\n", err.message);
     return 1;
   }
@@ -362,7 +379,10 @@ int run_run(int argc, char** argv) {
           course.name, long_range ? "on" : "off", seed, reached ? "reached" : "failed", time_s, st.distance_m,
           remaining_m, st.interventions, st.collisions, st.stuck, lr_hz, static_cast<unsigned long long>(loop.long_range_frames()),
           time_s > 0 ? loop.long_range_frames() / (st.time_us * 1e-6) : 0.0, lr_ms > 0 ? 1000.0 / lr_ms : 0.0,
-          long_range ? "long-range vision (trained conv filters, online classifier)" : "none",
+          !long_range ? "none"
+          : truth_far ? "truth at the long-range vision's points (diagnostic)"
+          : truth_dense ? "truth, dense to 80 m (diagnostic)"
+                      : "long-range vision (trained conv filters, online classifier)",
           far_scored ? static_cast<double>(far_correct) / far_scored : 0.0, far_scored, far_points, times.detector.median(), times.planner.median(),
           times.cycle.median(), times.lr_stereo.median(), times.lr_supervisor.median(), times.lr_classifier.median(),
           times.lr_map.median(), times.lr_plan.median(), lr_ms, static_cast<unsigned long long>(loop.cycles()),

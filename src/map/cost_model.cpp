@@ -19,7 +19,10 @@ Status read_cost_model_params(Config* cfg, CostModelParams* out, Error* err) {
     return s;
   if ((s = cfg->get_double("map.min_mass_obs", d.min_mass_obs, 0.0, 255.0, &out->min_mass_obs, err)) != Status::kOk)
     return s;
-  return cfg->get_double("map.lethal_fraction", d.lethal_fraction, 0.0, 1.0, &out->lethal_fraction, err);
+  if ((s = cfg->get_double("map.lethal_fraction", d.lethal_fraction, 0.0, 1.0, &out->lethal_fraction, err)) !=
+      Status::kOk)
+    return s;
+  return cfg->get_bool("map.obstacle_lethal", d.obstacle_lethal, &out->obstacle_lethal, err);
 }
 
 Status make_cost_model(const CostModelParams& p, CostModel* out, Error* err) {
@@ -39,6 +42,7 @@ Status make_cost_model(const CostModelParams& p, CostModel* out, Error* err) {
   out->stereo_weight_q8 = static_cast<uint32_t>(std::lround(p.stereo_weight * 256));
   out->min_mass_q8 = static_cast<uint64_t>(std::lround(p.min_mass_obs * 256));
   out->lethal_fraction_q8 = static_cast<uint32_t>(std::lround(p.lethal_fraction * 256));
+  out->obstacle_lethal = p.obstacle_lethal;
   return Status::kOk;
 }
 
@@ -54,7 +58,8 @@ uint8_t traversal_cost(const CostModel& m, const uint16_t classifier_q8[kTerrain
   if (mass == 0) return kCostUnknown;
   // Aged mass against the threshold, both Q16.16: (mass * age_q16) >> 16 vs min_mass_q8 << 8.
   if (((mass * age_q16) >> 16) < (m.min_mass_q8 << 8) || (m.min_mass_q8 == 0 && age_q16 == 0)) return kCostUnknown;
-  if ((h[kObstacle] + h[kSuperObstacle]) * 256 >= static_cast<uint64_t>(m.lethal_fraction_q8) * mass) return kCostLethal;
+  const uint64_t lethal = m.obstacle_lethal ? h[kObstacle] + h[kSuperObstacle] : h[kSuperObstacle];
+  if (lethal * 256 >= static_cast<uint64_t>(m.lethal_fraction_q8) * mass) return kCostLethal;
   uint64_t weighted = 0;
   for (int k = 0; k < kTerrainClasses; ++k) weighted += h[k] * m.class_cost[k];
   uint64_t cost = (weighted + mass / 2) / mass;

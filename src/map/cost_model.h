@@ -7,8 +7,16 @@
 //      learns from, so where both saw a cell, stereo dominates.
 //   2. Unknown: if the blended mass sum_k h_k, aged to now, is below min_mass observations, the cell
 //      is kCostUnknown (0). The planner decides what unknown costs; the map does not guess.
-//   3. Lethal: if the obstacle and super-obstacle share (h_3 + h_4) / sum_k h_k reaches
-//      lethal_fraction, the cell is kCostLethal (255): never drive through it.
+//   3. Lethal: if the super-obstacle share h_4 / sum_k h_k reaches lethal_fraction, the cell is
+//      kCostLethal (255): never drive through it. Obstacle evidence (h_3) counts toward the
+//      lethal share too only with obstacle_lethal; otherwise it counts toward the cost (step 4),
+//      at cost_obstacle. Why: "obstacle" is the supervisor's window with an obstacle not filling
+//      it, a mixed window, and far out a window is 3-5 m of ground wide: on a trail narrower than
+//      that between scrub walls (wooded-path's 1.8 m) the windows on the trail are "obstacle" and
+//      those on the scrub "super-obstacle". With both lethal the trail was lethal at 30 % of its
+//      samples at 20-40 m and never seen open (`reference_path_in_map`, first 20 s); with
+//      obstacle dear it is lethal at 0-5 %, a dear channel between lethal walls. Near the robot the
+//      short-range grid, at 0.1 m, decides what a mixed window holds.
 //   4. Otherwise the expected class cost sum_k h_k c_k / sum_k h_k, rounded and clamped to [1, 254],
 //      with c_k = class_cost[k] (defaults 1, 8, 64, 254, 254): a mixed cell costs in proportion to
 //      how obstacle-like its evidence is.
@@ -42,6 +50,7 @@ struct CostModelParams {
   double stereo_weight = 4.0;                                  // [map] stereo_weight
   double min_mass_obs = 0.5;                                   // [map] min_mass_obs
   double lethal_fraction = 0.5;                                // [map] lethal_fraction
+  bool obstacle_lethal = false;                                // [map] obstacle_lethal
 };
 
 // The parameters in the fixed-point form traversal_cost() uses.
@@ -50,6 +59,7 @@ struct CostModel {
   uint32_t stereo_weight_q8 = 0;
   uint64_t min_mass_q8 = 0;
   uint32_t lethal_fraction_q8 = 0;
+  bool obstacle_lethal = false;
 };
 
 // @retval kOk, kBadFormat, kInvalidArgument (see Config getters)

@@ -71,7 +71,10 @@ TEST(GridToMap, AWallSeenByTheGridIsObstacleWhereItStandsAndTheRestGround) {
   }
 }
 
-TEST(GridToMap, TheMapsCellsAtTheWallTurnLethal) {
+// The grid's obstacle label is "obstacle" (map/cost_model.h): the map's cells at the wall turn
+// lethal when obstacle evidence is lethal (obstacle_lethal), and dear ground (131-254) by
+// default, where the short-range grid, not the map, keeps the robot out of what it saw.
+TEST(GridToMap, TheMapsCellsAtTheWallTurnLethalOrDearest) {
   static plan::ObstacleGrid grid;
   Error err;
   ASSERT_EQ(grid.init(plan::ObstacleGridParams(), &err), Status::kOk) << err.message;
@@ -82,33 +85,46 @@ TEST(GridToMap, TheMapsCellsAtTheWallTurnLethal) {
   const int n = grid_to_map_points(grid, pose, t + 1, GridToMapParams(), pts, kMaxGridMapPoints);
   map::PolarGeometry g;
   ASSERT_EQ(map::make_polar_geometry(map::PolarGeometryParams(), &g, &err), Status::kOk);
-  static map::PolarMap m;
-  ASSERT_EQ(m.init(g, map::PolarMapParams(), &err), Status::kOk) << err.message;
-  m.reset(0, 0);
-  ASSERT_EQ(m.insert_stereo(pose, t, pts, n, nullptr, &err), Status::kOk) << err.message;
-  static uint8_t cost[1 << 16];
-  ASSERT_LE(m.cell_count(), static_cast<int>(sizeof cost));
-  m.cost_grid(t, cost);
-  // The cell of every label says what the label said (away from the wall, whose cells are wider
-  // than a label there).
-  int lethal = 0, ground = 0;
-  for (int i = 0; i < n; ++i) {
-    const int c = m.cell_at(pts[i].x_m, pts[i].y_m);
-    ASSERT_GE(c, 0);
-    if (pts[i].label == msg::kObstacle) {
-      EXPECT_EQ(cost[c], map::kCostLethal) << "at " << pts[i].x_m << ", " << pts[i].y_m;
-      ++lethal;
-    } else {
-      EXPECT_NE(cost[c], map::kCostUnknown);
-      if (std::fabs(pts[i].x_m - 2) > 0.4) {  // (a cell the wall shares may be lethal)
-        EXPECT_NE(cost[c], map::kCostLethal) << "at " << pts[i].x_m << ", " << pts[i].y_m;
-        ++ground;
+  static map::PolarMap maps[2];
+  for (const bool obstacle_lethal : {true, false}) {
+    SCOPED_TRACE(obstacle_lethal);
+    map::PolarMap& m = maps[obstacle_lethal];
+    map::PolarMapParams mp;
+    mp.cost.obstacle_lethal = obstacle_lethal;
+    ASSERT_EQ(m.init(g, mp, &err), Status::kOk) << err.message;
+    m.reset(0, 0);
+    ASSERT_EQ(m.insert_stereo(pose, t, pts, n, nullptr, &err), Status::kOk) << err.message;
+    static uint8_t cost[1 << 16];
+    ASSERT_LE(m.cell_count(), static_cast<int>(sizeof cost));
+    m.cost_grid(t, cost);
+    // The cell of every label says what the label said (away from the wall, whose cells are wider
+    // than a label there).
+    int wall = 0, ground = 0;
+    for (int i = 0; i < n; ++i) {
+      const int c = m.cell_at(pts[i].x_m, pts[i].y_m);
+      ASSERT_GE(c, 0);
+      if (pts[i].label == msg::kObstacle) {
+        // At least half its evidence is the wall's: lethal, or (254 + 8) / 2 = 131 and dearer.
+        if (obstacle_lethal) {
+          EXPECT_EQ(cost[c], map::kCostLethal) << "at " << pts[i].x_m << ", " << pts[i].y_m;
+        } else {
+          EXPECT_GE(cost[c], 131) << "at " << pts[i].x_m << ", " << pts[i].y_m;
+          EXPECT_LE(cost[c], map::kCostMaxTraversable) << "at " << pts[i].x_m << ", " << pts[i].y_m;
+        }
+        ++wall;
+      } else {
+        EXPECT_NE(cost[c], map::kCostUnknown);
+        if (std::fabs(pts[i].x_m - 2) > 0.4) {  // (a cell the wall shares may be lethal or dear)
+          EXPECT_NE(cost[c], map::kCostLethal) << "at " << pts[i].x_m << ", " << pts[i].y_m;
+          EXPECT_LT(cost[c], 64) << "at " << pts[i].x_m << ", " << pts[i].y_m;
+          ++ground;
+        }
       }
     }
+    EXPECT_GT(wall, 40);
+    EXPECT_GT(ground, 1000);
+    EXPECT_EQ(cost[m.cell_at(-6, 0)], map::kCostUnknown);  // the grid never saw it
   }
-  EXPECT_GT(lethal, 40);
-  EXPECT_GT(ground, 1000);
-  EXPECT_EQ(cost[m.cell_at(-6, 0)], map::kCostUnknown);  // the grid never saw it
 }
 
 // The reference: every block's height read where it is needed (the ground test re-reads the

@@ -21,13 +21,13 @@ struct Fixture {
     EXPECT_EQ(make_polar_geometry(PolarGeometryParams{}, &g, &err), Status::kOk);
     EXPECT_EQ(map->init(g, PolarMapParams{}, &err), Status::kOk);
     EXPECT_EQ(pool.init(4 << 20, &err), Status::kOk);
-    // A wall of obstacle 10 m north, ground everywhere east.
+    // A wall of super-obstacle 10 m north, ground everywhere east.
     std::vector<EnergyPoint> pts;
     for (float x = -5; x <= 5; x += 0.1f) {
       EnergyPoint p;
       p.x_m = 10;  // the robot faces north: vehicle x is north
       p.y_m = -x;
-      p.q[kObstacle] = 1;
+      p.q[kSuperObstacle] = 1;
       pts.push_back(p);
     }
     for (float y = 1; y < 20; y += 0.2f) {

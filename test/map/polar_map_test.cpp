@@ -157,7 +157,7 @@ TEST(PolarMap, CostModelBlendsStereoOverClassifier) {
   auto m = make_map();
   Error err;
   EXPECT_EQ(m->cost(m->cell_at(7, 7), kSecond), kCostUnknown);
-  const EnergyPoint cls[2] = {energy(8, 0, kObstacle), energy(0, 8, kSuperGround)};
+  const EnergyPoint cls[2] = {energy(8, 0, kSuperObstacle), energy(0, 8, kSuperGround)};
   ASSERT_EQ(m->insert_energies(pose(0, 0, 0), kSecond, cls, 2, nullptr, &err), Status::kOk);
   EXPECT_EQ(m->cost(m->cell_at(8, 0), kSecond), kCostLethal);
   EXPECT_EQ(m->cost(m->cell_at(0, 8), kSecond), 1);
@@ -166,7 +166,7 @@ TEST(PolarMap, CostModelBlendsStereoOverClassifier) {
   s.x_m = 8;
   s.label = kGround;
   ASSERT_EQ(m->insert_stereo(pose(0, 0, 0), kSecond, &s, 1, nullptr, &err), Status::kOk);
-  // h = {ground 4, obstacle 1}: obstacle share 0.2 < 0.5, cost (4 * 8 + 1 * 254) / 5 = 57.2.
+  // h = {ground 4, super-obstacle 1}: lethal share 0.2 < 0.5, cost (4 * 8 + 1 * 254) / 5 = 57.2.
   EXPECT_EQ(m->cost(m->cell_at(8, 0), kSecond), 57);
   std::vector<uint8_t> grid(m->cell_count());
   m->cost_grid(kSecond, grid.data());
@@ -174,6 +174,38 @@ TEST(PolarMap, CostModelBlendsStereoOverClassifier) {
   int known = 0;
   for (uint8_t v : grid) known += v != kCostUnknown;
   EXPECT_EQ(known, 2);
+}
+
+// "Obstacle" (one not filling the window: a mixed window) is dear, not lethal, from the classifier
+// and from stereo; "super-obstacle" is lethal; with obstacle_lethal both are, as before.
+TEST(PolarMap, ObstacleIsDearAndOnlySuperObstacleLethal) {
+  for (const bool obstacle_lethal : {false, true}) {
+    SCOPED_TRACE(obstacle_lethal);
+    PolarMapParams p;
+    p.cost.obstacle_lethal = obstacle_lethal;
+    auto m = make_map(p);
+    Error err;
+    const EnergyPoint cls[2] = {energy(8, 0, kObstacle), energy(0, 8, kSuperObstacle)};
+    ASSERT_EQ(m->insert_energies(pose(0, 0, 0), kSecond, cls, 2, nullptr, &err), Status::kOk);
+    EXPECT_EQ(m->cost(m->cell_at(8, 0), kSecond), obstacle_lethal ? kCostLethal : 254);
+    EXPECT_EQ(m->cost(m->cell_at(0, 8), kSecond), kCostLethal);
+    StereoPoint s[2];
+    s[0].x_m = -8;
+    s[0].label = kObstacle;
+    s[1].y_m = -8;
+    s[1].label = kSuperObstacle;
+    ASSERT_EQ(m->insert_stereo(pose(0, 0, 0), kSecond, s, 2, nullptr, &err), Status::kOk);
+    EXPECT_EQ(m->cost(m->cell_at(-8, 0), kSecond), obstacle_lethal ? kCostLethal : 254);
+    EXPECT_EQ(m->cost(m->cell_at(0, -8), kSecond), kCostLethal);
+    // Obstacle and ground, half each: (254 + 8) / 2 = 131, or lethal (a share of 0.5).
+    const EnergyPoint mixed[2] = {energy(-5, -5, kObstacle), energy(-5, -5, kGround)};
+    ASSERT_EQ(m->insert_energies(pose(0, 0, 0), kSecond, mixed, 2, nullptr, &err), Status::kOk);
+    EXPECT_EQ(m->cost(m->cell_at(-5, -5), kSecond), obstacle_lethal ? kCostLethal : 131);
+    // Super-obstacle at 0.5 of the mass is lethal either way.
+    const EnergyPoint half[2] = {energy(5, -5, kSuperObstacle), energy(5, -5, kGround)};
+    ASSERT_EQ(m->insert_energies(pose(0, 0, 0), kSecond, half, 2, nullptr, &err), Status::kOk);
+    EXPECT_EQ(m->cost(m->cell_at(5, -5), kSecond), kCostLethal);
+  }
 }
 
 TEST(PolarMap, RejectsBadBatchesWhole) {
@@ -210,7 +242,7 @@ TEST(PolarMap, RejectsBadBatchesWhole) {
 TEST(PolarMap, ReadsItsConfigAndRejectsSentinelCosts) {
   static Config cfg;
   Error err;
-  const char text[] = "[map]\nhalf_life_s = 12\ncost_ground = 20\nstereo_weight = 2\n";
+  const char text[] = "[map]\nhalf_life_s = 12\ncost_ground = 20\nstereo_weight = 2\nobstacle_lethal = true\n";
   ASSERT_EQ(cfg.parse(text, sizeof text - 1, "m.conf", &err), Status::kOk);
   PolarMapParams p;
   ASSERT_EQ(read_polar_map_params(&cfg, &p, &err), Status::kOk) << err.message;
@@ -218,6 +250,7 @@ TEST(PolarMap, ReadsItsConfigAndRejectsSentinelCosts) {
   EXPECT_EQ(p.half_life_s, 12);
   EXPECT_EQ(p.cost.class_cost[kGround], 20);
   EXPECT_EQ(p.cost.stereo_weight, 2);
+  EXPECT_TRUE(p.cost.obstacle_lethal);
   const char bad[] = "[map]\ncost_obstacle = 255\n";
   ASSERT_EQ(cfg.parse(bad, sizeof bad - 1, "m.conf", &err), Status::kOk);
   EXPECT_EQ(read_polar_map_params(&cfg, &p, &err), Status::kInvalidArgument);
