@@ -139,6 +139,11 @@ int run_run(int argc, char** argv) {
     fprintf(stderr, "run: --far-field takes learned, truth or truth-dense, not '%s'\n", far_field_name);
     return 2;
   }
+  if ((truth_far || truth_dense) && args.get("log") != nullptr) {
+    fprintf(stderr, "run: --far-field %s cannot be logged: a replay has no world to take the truth from\n",
+            far_field_name);
+    return 2;
+  }
   if (!(lr_hz > 0 && lr_hz <= 50) || !(max_time_s >= 1 && max_time_s <= 36000) || snapshots < 0) {
     fprintf(stderr, "run: --long-range-hz must be in (0, 50], --max-time-s in [1, 36000], --snapshots >= 0\n");
     return 2;

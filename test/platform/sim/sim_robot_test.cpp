@@ -340,18 +340,7 @@ TEST(SafetyOperator, ACarryNeverTakesTheRobotNearerTheGoal) {
 // The goal is a GPS waypoint: a robot that stops within the fix's error of it has arrived, one
 // that drives past at that distance, stops further out, or is held by an obstacle has not.
 TEST(SafetyOperator, ARobotThatStopsWithinTheGpsCircleHasArrived) {
-  const char kLine[] =
-      "lagr-course 1\n"
-      "name line\n"
-      "seed 5\n"
-      "bounds -10 -10 60 10\n"
-      "relief 0 30\n"
-      "sun 180 50\n"
-      "start 0 0 0\n"
-      "goal 50 0\n"
-      "reference : 0,0 50,0\n";
-  static std::unique_ptr<SimWorld> w = make_world(kLine);
-  Course course = w->course();
+  Course course = field().course();  // the goal at (70, 0)
   const OperatorParams p;
   // Holds the state for 3 s, 100 ms steps; returns the stats.
   auto hold = [&](double x, float speed, bool contact) {
@@ -368,13 +357,13 @@ TEST(SafetyOperator, ARobotThatStopsWithinTheGpsCircleHasArrived) {
     }
     return op.stats();
   };
-  const RunStats rest3 = hold(47.0, 0.0f, false);  // 3 m short, at rest
+  const RunStats rest3 = hold(67.0, 0.0f, false);  // 3 m short, at rest
   EXPECT_TRUE(rest3.reached_goal);
   EXPECT_EQ(rest3.goal_time_us, 100000u);  // when it came to rest
-  EXPECT_FALSE(hold(45.5, 0.0f, false).reached_goal);    // 4.5 m short
-  EXPECT_FALSE(hold(47.0, 0.3f, false).reached_goal);    // still creeping
-  EXPECT_FALSE(hold(47.0, 0.0f, true).reached_goal);     // against something
-  const RunStats pass = hold(48.5, 1.0f, false);          // within 2 m: reached however it moves
+  EXPECT_FALSE(hold(65.5, 0.0f, false).reached_goal);    // 4.5 m short
+  EXPECT_FALSE(hold(67.0, 0.3f, false).reached_goal);    // still creeping
+  EXPECT_FALSE(hold(67.0, 0.0f, true).reached_goal);     // against something
+  const RunStats pass = hold(68.5, 1.0f, false);          // within 2 m: reached however it moves
   EXPECT_TRUE(pass.reached_goal);
   EXPECT_EQ(pass.goal_time_us, 100000u);
 }
