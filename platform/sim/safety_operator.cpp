@@ -41,7 +41,7 @@ void SafetyOperator::note_progress(uint64_t t_us, const VehicleState& s) {
     stats_.goal_time_us = t_us - t0_us_;
   }
   // Stopped near the goal: the time is when it came to rest.
-  const bool rest = !s.contact && std::fabs(s.speed_mps) < p_.rest_mps && std::fabs(s.yaw_rate_radps) < p_.rest_mps;
+  const bool rest = !s.contact && std::fabs(s.speed_mps) < p_.rest_mps && std::fabs(s.yaw_rate_radps) < p_.rest_radps;
   if (rest && !at_rest_) rest_since_us_ = t_us;
   at_rest_ = rest;
   if (!stats_.reached_goal && rest && goal_m <= p_.arrival_radius_m &&

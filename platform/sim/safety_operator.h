@@ -35,7 +35,8 @@ struct OperatorParams {
   float goal_radius_m = 2.0f;
   float arrival_radius_m = 4.0f;
   float arrival_rest_s = 1.5f;
-  float rest_mps = 0.02f;  // body speed under which the robot is at rest
+  float rest_mps = 0.02f;    // at rest: body speed under this...
+  float rest_radps = 0.02f;  // ...and yaw rate under this
   float reference_corridor_m = 5.0f;
 };
 

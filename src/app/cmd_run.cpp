@@ -139,6 +139,11 @@ int run_run(int argc, char** argv) {
     fprintf(stderr, "run: --far-field takes learned, truth or truth-dense, not '%s'\n", far_field_name);
     return 2;
   }
+  if ((truth_far || truth_dense) && !long_range) {
+    fprintf(stderr, "run: --far-field %s needs --long-range on (it rewrites the long range's map points)\n",
+            far_field_name);
+    return 2;
+  }
   if ((truth_far || truth_dense) && args.get("log") != nullptr) {
     fprintf(stderr, "run: --far-field %s cannot be logged: a replay has no world to take the truth from\n",
             far_field_name);
