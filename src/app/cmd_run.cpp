@@ -135,16 +135,17 @@ int run_run(int argc, char** argv) {
   // The far field the map gets: the learned one, or the world's truth (a diagnostic: truth_far_field.h).
   const char* far_field_name = args.get("far-field", "learned");
   const bool truth_far = strcmp(far_field_name, "truth") == 0, truth_dense = strcmp(far_field_name, "truth-dense") == 0;
-  if (!truth_far && !truth_dense && strcmp(far_field_name, "learned") != 0) {
+  const bool truth = truth_far || truth_dense;
+  if (!truth && strcmp(far_field_name, "learned") != 0) {
     fprintf(stderr, "run: --far-field takes learned, truth or truth-dense, not '%s'\n", far_field_name);
     return 2;
   }
-  if ((truth_far || truth_dense) && !long_range) {
+  if (truth && !long_range) {
     fprintf(stderr, "run: --far-field %s needs --long-range on (it rewrites the long range's map points)\n",
             far_field_name);
     return 2;
   }
-  if ((truth_far || truth_dense) && args.get("log") != nullptr) {
+  if (truth && args.get("log") != nullptr) {
     fprintf(stderr, "run: --far-field %s cannot be logged: a replay has no world to take the truth from\n",
             far_field_name);
     return 2;
@@ -230,7 +231,7 @@ int run_run(int argc, char** argv) {
   }
   static TruthFarField truth_field;
   control::FarFieldClassifier* map_far = far;
-  if (far != nullptr && (truth_far || truth_dense)) {
+  if (far != nullptr && truth) {
     truth_field.init(far, &sp.world(), &robot.truth(),
                      truth_dense ? TruthFarFieldMode::kDense : TruthFarFieldMode::kAtClassifierPoints);
     map_far = &truth_field;
